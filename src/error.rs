@@ -12,6 +12,14 @@ pub enum ModelError {
 }
 
 impl ModelError {
+    /// The parameter (or group of parameters) the error is about.
+    pub fn parameter(&self) -> &str {
+        match self {
+            Self::InvalidParameter { name, .. } => name,
+            Self::Inconsistent { what, .. } => what,
+        }
+    }
+
     pub(crate) fn invalid(name: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
         Self::InvalidParameter { name: name.into(), value, allowed: allowed.into() }
     }

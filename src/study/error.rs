@@ -1,36 +1,57 @@
-//! What is wrong with a study file, said with the file, the line and the key.
+//! What is wrong with a study file, said with the file, the line, the column and the key.
 
+use super::source::Position;
 use std::path::PathBuf;
+
+/// One thing wrong with a study file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// Where to edit; `None` when the value came from the preset.
+    pub at: Option<Position>,
+    /// The key (or axis name, or bound column) the problem is about.
+    pub key: Option<String>,
+    pub message: String,
+}
+
+impl std::fmt::Display for Problem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(at) = self.at {
+            write!(f, ":{at}")?;
+        }
+        f.write_str(": ")?;
+        if let Some(key) = &self.key {
+            write!(f, "key `{key}`: ")?;
+        }
+        f.write_str(&self.message)
+    }
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
     #[error("cannot read {path}: {source}")]
     Read { path: PathBuf, source: std::io::Error },
-    /// A TOML syntax error or a field of the wrong type; the message carries the line.
-    #[error("{path}: {message}")]
-    Parse { path: PathBuf, message: String },
-    /// A key with a value vtb cannot use.
-    #[error("{path}{}: key `{key}`: {message}", line.map_or(String::new(), |l| format!(":{l}")))]
-    Key { path: PathBuf, line: Option<usize>, key: String, message: String },
-    /// Cases that expand fine but describe an unphysical model.
-    #[error("{path}: {} of {n_cases} cases are invalid, none was run:\n{}", problems.len(), problems.join("\n"))]
-    InvalidCases { path: PathBuf, n_cases: usize, problems: Vec<String> },
+    /// Everything found wrong with the file, in the order of the file; nothing was run.
+    #[error("{}", describe(path, problems))]
+    Problems { path: PathBuf, problems: Vec<Problem> },
 }
 
-/// First line (1-based) of `text` that holds `needle` as a key (before an `=`), in a
-/// table header, or as the name of an axis or the column of a bound; `None` if the key
-/// was given by default.
-pub(crate) fn line_of(text: &str, needle: &str) -> Option<usize> {
-    let last = needle.rsplit('.').next().unwrap_or(needle);
-    text.lines()
-        .position(|l| {
-            let l = l.trim();
-            let key = l.split('=').next().unwrap_or("").trim().trim_matches('"');
-            let quoted = format!("\"{needle}\"");
-            let key_last = key.rsplit('.').next().unwrap_or(key);
-            (l.contains('=') && (key == needle || key == last || key_last == needle))
-                || (l.starts_with('[') && l.contains(needle))
-                || (key == "name" || key == "column") && l.contains(&quoted)
-        })
-        .map(|i| i + 1)
+impl StudyError {
+    /// The problems found (empty for a read error).
+    pub fn problems(&self) -> &[Problem] {
+        match self {
+            StudyError::Read { .. } => &[],
+            StudyError::Problems { problems, .. } => problems,
+        }
+    }
+}
+
+fn describe(path: &std::path::Path, problems: &[Problem]) -> String {
+    let path = path.display();
+    match problems {
+        [one] => format!("{path}{one}"),
+        many => {
+            let lines: Vec<String> = many.iter().map(|p| format!("  {path}{p}")).collect();
+            format!("{path}: {} problems, no case was run:\n{}", many.len(), lines.join("\n"))
+        }
+    }
 }

@@ -5,15 +5,16 @@
 
 mod error;
 pub mod file;
+pub mod source;
 pub mod params;
 pub mod runner;
 
-pub use error::StudyError;
+pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};
 
 use crate::model::{Case, preset};
-use error::line_of;
+use source::{Position, SourceMap, Step, did_you_mean};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -53,132 +54,23 @@ impl Study {
         Self::from_text(path, &text)
     }
 
-    /// As [`Study::load`], from text already read; `path` names it in messages.
+    /// As [`Study::load`], from text already read; `path` names it in messages. Every
+    /// problem of the file is reported at once, each with its line and column.
     pub fn from_text(path: &Path, text: &str) -> Result<Self, StudyError> {
-        let key_err = |key: &str, message: String| StudyError::Key {
-            path: path.into(),
-            line: line_of(text, key),
-            key: key.to_string(),
-            message,
-        };
+        let fail = |problems: Vec<Problem>| StudyError::Problems { path: path.into(), problems };
+        let map = SourceMap::parse(text).map_err(|(at, message)| fail(vec![Problem { at, key: None, message }]))?;
+        let mut report = Report { map: &map, problems: vec![] };
+        check_structure(&mut report);
+        if !report.problems.is_empty() {
+            return Err(fail(report.finish()));
+        }
         let file: StudyFile =
-            toml::from_str(text).map_err(|e| StudyError::Parse { path: path.into(), message: e.to_string() })?;
-        let name = file
-            .name
-            .clone()
-            .unwrap_or_else(|| path.file_stem().map_or("study".into(), |s| s.to_string_lossy().into_owned()));
-        if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
-            return Err(key_err("name", format!("`{name}` cannot name an output folder")));
+            map.deserialize().map_err(|(at, message)| fail(vec![Problem { at, key: None, message }]))?;
+        let study = expand(path, text, file, &mut report);
+        match study {
+            Some(study) if report.problems.is_empty() => Ok(study),
+            _ => Err(fail(report.finish())),
         }
-        let base = base_case(&file.base).map_err(|(k, m)| key_err(&k, m))?;
-
-        // Columns and the assignments of each explicit case.
-        let mut columns: Vec<String> = vec![];
-        let mut entries: Vec<(String, Vec<(String, AxisValue)>)> = vec![];
-        for (i, table) in file.cases.iter().enumerate() {
-            let mut name = format!("case{i}");
-            let mut sets = vec![];
-            for (k, v) in table {
-                if k == "name" {
-                    name = v.as_str().ok_or_else(|| key_err("name", "a case name is text".into()))?.to_string();
-                    continue;
-                }
-                let value = axis_value(v).map_err(|m| key_err(k, m))?;
-                params::check_value(&Param::parse(k), &value).map_err(|m| key_err(k, m))?;
-                if !columns.contains(k) {
-                    columns.push(k.clone());
-                }
-                sets.push((k.clone(), value));
-            }
-            if entries.iter().any(|(n, _)| n == &name) {
-                return Err(key_err("name", format!("two cases are named `{name}`")));
-            }
-            entries.push((name, sets));
-        }
-        if entries.is_empty() {
-            entries.push((String::new(), vec![]));
-        }
-
-        let mut axes: Vec<(String, Vec<AxisValue>)> = vec![];
-        for axis in &file.axes {
-            let k = axis.name.as_str();
-            if axes.iter().any(|(n, _)| n == k) {
-                return Err(key_err(k, "this axis is given twice".into()));
-            }
-            if columns.iter().any(|c| c == k) {
-                return Err(key_err(k, "set both by a [[case]] and by an axis; keep one".into()));
-            }
-            let values = axis_values(axis).map_err(|m| key_err(k, m))?;
-            let param = Param::parse(k);
-            for v in &values {
-                params::check_value(&param, v).map_err(|m| key_err(k, m))?;
-            }
-            columns.push(k.to_string());
-            axes.push((k.to_string(), values));
-        }
-
-        let grid: usize = axes.iter().try_fold(entries.len(), |n, (_, v)| n.checked_mul(v.len())).unwrap_or(usize::MAX);
-        if grid > MAX_CASES {
-            return Err(key_err(
-                axes.last().map_or("case", |(n, _)| n.as_str()),
-                format!("the study expands to {grid} cases, more than the {MAX_CASES} allowed"),
-            ));
-        }
-        for b in &file.bounds {
-            check_bound(b).map_err(|m| key_err(&b.column, m))?;
-        }
-
-        // Expansion: nested loops, last axis fastest.
-        let mut cases = Vec::with_capacity(grid);
-        let mut problems = vec![];
-        let sizes: Vec<usize> = axes.iter().map(|(_, v)| v.len()).collect();
-        let per_entry: usize = sizes.iter().product();
-        for (entry_name, sets) in &entries {
-            for flat in 0..per_entry {
-                let index = cases.len() + problems.len();
-                let mut assignments: Vec<(String, AxisValue)> = sets.clone();
-                let mut rest = flat;
-                let mut picks = vec![0; axes.len()];
-                for a in (0..axes.len()).rev() {
-                    picks[a] = rest % sizes[a];
-                    rest /= sizes[a];
-                }
-                for (a, (n, v)) in axes.iter().enumerate() {
-                    assignments.push((n.clone(), v[picks[a]].clone()));
-                }
-                let name = match (entry_name.is_empty(), axes.is_empty()) {
-                    (false, true) => entry_name.clone(),
-                    (false, false) => format!("{entry_name}/{flat}"),
-                    (true, _) => index.to_string(),
-                };
-                let typed: Vec<(Param, AxisValue)> =
-                    assignments.iter().map(|(n, v)| (Param::parse(n), v.clone())).collect();
-                let built = params::apply(&base, &typed).and_then(|c| match c.validate() {
-                    Ok(w) => Ok((c, w)),
-                    Err(e) => Err(e.to_string()),
-                });
-                match built {
-                    Ok((case, warnings)) => {
-                        let values = columns
-                            .iter()
-                            .map(|c| assignments.iter().find(|(n, _)| n == c).map(|(_, v)| v.clone()))
-                            .collect();
-                        let warnings = warnings.iter().map(|w| w.to_string()).collect();
-                        cases.push(StudyCase { index, name, values, case, warnings });
-                    }
-                    Err(e) => {
-                        let set: Vec<String> = assignments.iter().map(|(n, v)| format!("{n} = {v}")).collect();
-                        problems.push(format!("  case {index} ({}): {e}", set.join(", ")));
-                    }
-                }
-            }
-        }
-        if !problems.is_empty() {
-            let n_cases = cases.len() + problems.len();
-            problems.truncate(20);
-            return Err(StudyError::InvalidCases { path: path.into(), n_cases, problems });
-        }
-        Ok(Self { path: path.into(), text: text.to_string(), name, file, columns, cases })
     }
 
     pub fn bounds(&self) -> &[Bound] {
@@ -186,17 +78,324 @@ impl Study {
     }
 }
 
-fn check_bound(b: &Bound) -> Result<(), String> {
+/// The problems found so far, located through the source map.
+struct Report<'m, 'a> {
+    map: &'m SourceMap<'a>,
+    problems: Vec<Problem>,
+}
+
+impl Report<'_, '_> {
+    /// A problem with the key at `path`.
+    fn key(&mut self, path: &[Step], key: &str, message: impl Into<String>) {
+        let at = self.map.key_position(path);
+        self.problems.push(Problem { at, key: Some(key.to_string()), message: message.into() });
+    }
+
+    /// A problem with the value at `path`.
+    fn value(&mut self, path: &[Step], key: &str, message: impl Into<String>) {
+        let at = self.map.value_position(path);
+        self.problems.push(Problem { at, key: Some(key.to_string()), message: message.into() });
+    }
+
+    /// The problems in the order of the file (unlocated ones last), each once.
+    fn finish(mut self) -> Vec<Problem> {
+        self.problems.sort_by_key(|p| p.at.map_or((usize::MAX, usize::MAX), |a| (a.line, a.column)));
+        self.problems.dedup();
+        self.problems
+    }
+}
+
+const TOP_KEYS: [&str; 6] = ["name", "description", "base", "case", "axis", "bound"];
+const AXIS_KEYS: [&str; 3] = ["name", "values", "range"];
+const RANGE_KEYS: [&str; 3] = ["start", "stop", "step"];
+const BOUND_KEYS: [&str; 4] = ["column", "max", "min", "clause"];
+
+/// Unknown keys in the fixed parts of the format, with the nearest known key.
+fn check_structure(report: &mut Report) {
+    use toml::de::DeValue;
+    let root = report.map.root();
+    let mut found = vec![];
+    for (k, _) in root.iter() {
+        if !TOP_KEYS.contains(&k.get_ref().as_ref()) {
+            found.push((vec![Step::Key(k.get_ref())], k.get_ref().to_string(), &TOP_KEYS[..], "a study"));
+        }
+    }
+    for (section, keys, what) in [("axis", &AXIS_KEYS[..], "an [[axis]]"), ("bound", &BOUND_KEYS[..], "a [[bound]]")] {
+        let Some(DeValue::Array(items)) = root.get(section).map(|v| v.get_ref()) else { continue };
+        for (i, item) in items.iter().enumerate() {
+            let DeValue::Table(t) = item.get_ref() else { continue };
+            for (k, v) in t.iter() {
+                let key = k.get_ref();
+                if !keys.contains(&key.as_ref()) {
+                    found.push((vec![Step::Key(section), Step::Index(i), Step::Key(key)], key.to_string(), keys, what));
+                }
+                if section == "axis"
+                    && key == "range"
+                    && let DeValue::Table(r) = v.get_ref()
+                {
+                    for (rk, _) in r.iter() {
+                        let rkey = rk.get_ref();
+                        if !RANGE_KEYS.contains(&rkey.as_ref()) {
+                            found.push((
+                                vec![Step::Key(section), Step::Index(i), Step::Key("range"), Step::Key(rkey)],
+                                rkey.to_string(),
+                                &RANGE_KEYS[..],
+                                "a range",
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let found: Vec<_> = found.into_iter().map(|(p, k, keys, what)| (p, k, keys.to_vec(), what)).collect();
+    for (path, key, keys, what) in &found {
+        let hint = did_you_mean(key, keys.iter().copied());
+        report.key(path, key, format!("{what} has no key `{key}`{hint} (keys: {})", keys.join(", ")));
+    }
+}
+
+/// The problems of the content (base, cases, axes, bounds, each expanded case), and the
+/// study when there were none that keep it from being expanded.
+fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Option<Study> {
+    let name = file
+        .name
+        .clone()
+        .unwrap_or_else(|| path.file_stem().map_or("study".into(), |s| s.to_string_lossy().into_owned()));
+    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+        report.value(&[Step::Key("name")], "name", format!("`{name}` cannot name an output folder"));
+    }
+    let base = base_case(&file.base, report);
+    let base_tree = base.as_ref().and_then(|b| serde_json::to_value(b).ok());
+
+    // Columns and the assignments of each explicit case.
+    let mut columns: Vec<String> = vec![];
+    let mut entries: Vec<(String, Vec<(String, AxisValue)>)> = vec![];
+    for (i, table) in file.cases.iter().enumerate() {
+        let mut case_name = format!("case{i}");
+        let mut sets = vec![];
+        for (k, v) in table {
+            let at = [Step::Key("case"), Step::Index(i), Step::Key(k)];
+            if k == "name" {
+                match v.as_str() {
+                    Some(s) => case_name = s.to_string(),
+                    None => report.value(&at, "name", "a case name is text"),
+                }
+                continue;
+            }
+            match axis_value(v).and_then(|value| check_param(k, &value, base_tree.as_ref()).map(|_| value)) {
+                Ok(value) => sets.push((k.clone(), value)),
+                Err(m) => report.value(&at, k, m),
+            }
+            if !columns.contains(k) {
+                columns.push(k.clone());
+            }
+        }
+        if entries.iter().any(|(n, _)| n == &case_name) {
+            report.value(&[Step::Key("case"), Step::Index(i), Step::Key("name")], "name", {
+                format!("two cases are named `{case_name}`")
+            });
+        }
+        entries.push((case_name, sets));
+    }
+    if entries.is_empty() {
+        entries.push((String::new(), vec![]));
+    }
+
+    let mut axes: Vec<(String, Vec<AxisValue>)> = vec![];
+    for (i, axis) in file.axes.iter().enumerate() {
+        let k = axis.name.as_str();
+        let at_name = [Step::Key("axis"), Step::Index(i), Step::Key("name")];
+        if axes.iter().any(|(n, _)| n == k) {
+            report.value(&at_name, k, "this axis is given twice");
+            continue;
+        }
+        if columns.iter().any(|c| c == k) {
+            report.value(&at_name, k, "set both by a [[case]] and by an axis; keep one");
+            continue;
+        }
+        let field = if axis.range.is_some() { "range" } else { "values" };
+        let values = match axis_values(axis) {
+            Ok(v) => v,
+            Err(m) => {
+                report.value(&[Step::Key("axis"), Step::Index(i), Step::Key(field)], k, m);
+                continue;
+            }
+        };
+        let mut ok = true;
+        for (j, v) in values.iter().enumerate() {
+            if let Err(m) = check_param(k, v, base_tree.as_ref()) {
+                let at = match axis.values {
+                    Some(_) => vec![Step::Key("axis"), Step::Index(i), Step::Key("values"), Step::Index(j)],
+                    None => vec![Step::Key("axis"), Step::Index(i), Step::Key("range")],
+                };
+                report.value(&at, k, m);
+                ok = false;
+                if Param::parse(k).is_path() {
+                    break; // a wrong path is wrong for every value
+                }
+            }
+        }
+        if ok {
+            columns.push(k.to_string());
+            axes.push((k.to_string(), values));
+        }
+    }
+
+    let grid: usize = axes.iter().try_fold(entries.len(), |n, (_, v)| n.checked_mul(v.len())).unwrap_or(usize::MAX);
+    if grid > MAX_CASES {
+        let last = file.axes.len().saturating_sub(1);
+        report.key(
+            &[Step::Key("axis"), Step::Index(last), Step::Key("name")],
+            axes.last().map_or("case", |(n, _)| n.as_str()),
+            format!("the study expands to {grid} cases, more than the {MAX_CASES} allowed"),
+        );
+    }
+    for (i, b) in file.bounds.iter().enumerate() {
+        if let Err((field, m)) = check_bound(b) {
+            report.value(&[Step::Key("bound"), Step::Index(i), Step::Key(field)], &b.column, m);
+        }
+    }
+    if !report.problems.is_empty() {
+        return None;
+    }
+    let base = base?;
+
+    // Expansion: nested loops, last axis fastest.
+    let mut cases = Vec::with_capacity(grid);
+    let mut invalid: Vec<(String, Option<String>, Vec<usize>)> = vec![]; // message, culprit key, cases
+    let sizes: Vec<usize> = axes.iter().map(|(_, v)| v.len()).collect();
+    let per_entry: usize = sizes.iter().product();
+    for (entry_name, sets) in &entries {
+        for flat in 0..per_entry {
+            let index = cases.len() + invalid.iter().map(|(_, _, c)| c.len()).sum::<usize>();
+            let mut assignments: Vec<(String, AxisValue)> = sets.clone();
+            let mut rest = flat;
+            let mut picks = vec![0; axes.len()];
+            for a in (0..axes.len()).rev() {
+                picks[a] = rest % sizes[a];
+                rest /= sizes[a];
+            }
+            for (a, (n, v)) in axes.iter().enumerate() {
+                assignments.push((n.clone(), v[picks[a]].clone()));
+            }
+            let name = match (entry_name.is_empty(), axes.is_empty()) {
+                (false, true) => entry_name.clone(),
+                (false, false) => format!("{entry_name}/{flat}"),
+                (true, _) => index.to_string(),
+            };
+            let typed: Vec<(Param, AxisValue)> =
+                assignments.iter().map(|(n, v)| (Param::parse(n), v.clone())).collect();
+            let built = params::apply(&base, &typed).map_err(|m| (m, None)).and_then(|c| match c.validate() {
+                Ok(w) => Ok((c, w)),
+                Err(e) => Err((e.to_string(), Some(e.parameter().to_string()))),
+            });
+            match built {
+                Ok((case, warnings)) => {
+                    let values = columns
+                        .iter()
+                        .map(|c| assignments.iter().find(|(n, _)| n == c).map(|(_, v)| v.clone()))
+                        .collect();
+                    let warnings = warnings.iter().map(|w| w.to_string()).collect();
+                    cases.push(StudyCase { index, name, values, case, warnings });
+                }
+                Err((message, parameter)) => {
+                    // The same reason for many cases is said once, with the cases it hits.
+                    let culprit = parameter.and_then(|p| culprit_key(&p, &assignments));
+                    match invalid.iter_mut().find(|(m, k, _)| *m == message && *k == culprit) {
+                        Some((_, _, hit)) => hit.push(index),
+                        None => invalid.push((message, culprit, vec![index])),
+                    }
+                }
+            }
+        }
+    }
+    let n_cases = cases.len() + invalid.iter().map(|(_, _, c)| c.len()).sum::<usize>();
+    for (message, culprit, hit) in invalid {
+        let which = if hit.len() == n_cases {
+            format!("all {n_cases} cases")
+        } else {
+            let shown: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
+            let more = if hit.len() > 5 { format!(" and {} more", hit.len() - 5) } else { String::new() };
+            format!("{} of {n_cases} cases ({}{more})", hit.len(), shown.join(", "))
+        };
+        let message = format!("{message} [{which}]");
+        match culprit {
+            Some(key) => {
+                let at = locate_parameter(report.map, &key, &file);
+                report.problems.push(Problem { at, key: Some(key), message });
+            }
+            None => report.problems.push(Problem { at: None, key: None, message }),
+        }
+    }
+    Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
+}
+
+/// The study key that sets model parameter `parameter` in a case, if one does.
+fn culprit_key(parameter: &str, assignments: &[(String, AxisValue)]) -> Option<String> {
+    let set_by = |n: &str| match n {
+        "speed_ms" | "speed_kmh" => "run.speed_m_per_s".to_string(),
+        "integrator" => "run.integrator".to_string(),
+        other => other.to_string(),
+    };
+    let root = parameter.split('[').next().unwrap_or(parameter);
+    assignments
+        .iter()
+        .rev()
+        .find(|(n, _)| set_by(n) == root || (Param::parse(n).is_irregularity() && root.starts_with("irregularities")))
+        .map(|(n, _)| n.clone())
+        .or_else(|| Some(root.to_string()))
+}
+
+/// Where `key` is set in the file: an axis or case entry of that name, or its path in
+/// `[base]`; `None` when it keeps the preset's value.
+fn locate_parameter(map: &SourceMap, key: &str, file: &StudyFile) -> Option<Position> {
+    if let Some(i) = file.axes.iter().position(|a| a.name == key) {
+        return map.value_position(&[Step::Key("axis"), Step::Index(i), Step::Key("name")]);
+    }
+    if let Some(i) = file.cases.iter().position(|c| c.contains_key(key)) {
+        return map.key_position(&[Step::Key("case"), Step::Index(i), Step::Key(key)]);
+    }
+    let mut steps = vec![Step::Key("base")];
+    let parts: Vec<&str> = key.split('.').collect();
+    for p in &parts {
+        steps.push(p.parse().map_or(Step::Key(p), Step::Index));
+    }
+    (1..=steps.len()).rev().find_map(|n| map.key_span(&steps[..n]).filter(|_| n > 1).map(|s| map.position(s.start)))
+}
+
+/// Checks a value for a study key: its type and, for a model path, that the path exists
+/// in the base case and takes this value.
+fn check_param(key: &str, value: &AxisValue, base_tree: Option<&Value>) -> Result<(), String> {
+    let param = Param::parse(key);
+    params::check_value(&param, value)?;
+    if let (Param::Path(p), AxisValue::Number(x), Some(tree)) = (&param, value, base_tree) {
+        params::set_path(&mut tree.clone(), p, *x).map_err(|m| {
+            if p.contains('.') {
+                m
+            } else {
+                let known: Vec<&str> =
+                    params::NAMED.iter().copied().chain(tree.as_object().into_iter().flat_map(|o| o.keys().map(String::as_str))).collect();
+                format!("unknown study parameter `{p}`{} (named parameters: {}; or a model path such as vehicle.car_body_mass_kg)", did_you_mean(p, known.iter().copied()), params::NAMED.join(", "))
+            }
+        })?;
+    }
+    Ok(())
+}
+
+/// A bound's problem: the field to point at and what is wrong.
+fn check_bound(b: &Bound) -> Result<(), (&'static str, String)> {
     if crate::output::columns::peak_column(&b.column).is_none() {
         let names: Vec<&str> = crate::output::columns::PEAK_COLUMNS.iter().map(|c| c.name).collect();
-        return Err(format!("unknown peak column `{}`; bounds apply to: {}", b.column, names.join(", ")));
+        let hint = did_you_mean(&b.column, names.iter().copied());
+        return Err(("column", format!("unknown peak column `{}`{hint}; bounds apply to: {}", b.column, names.join(", "))));
     }
     match (b.min, b.max) {
-        (None, None) => Err("a bound needs `max`, `min` or both".into()),
-        (Some(lo), Some(hi)) if lo > hi => Err(format!("min = {lo} is above max = {hi}")),
+        (None, None) => Err(("column", "a bound needs `max`, `min` or both".into())),
         (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => {
-            Err("bounds must be finite numbers".into())
+            Err((if hi.is_some_and(|v| !v.is_finite()) { "max" } else { "min" }, "bounds must be finite numbers".into()))
         }
+        (Some(lo), Some(hi)) if lo > hi => Err(("min", format!("min = {lo} is above max = {hi}"))),
         _ => Ok(()),
     }
 }
@@ -255,49 +454,137 @@ fn decimals(x: f64) -> usize {
     s.split_once('.').map_or(0, |(_, frac)| frac.len())
 }
 
-/// The base case: the preset with the overrides of `[base]` merged in.
-fn base_case(base: &toml::Table) -> Result<Case, (String, String)> {
-    let preset_name = match base.get("preset") {
-        None => "paper",
-        Some(toml::Value::String(s)) => s.as_str(),
-        Some(_) => return Err(("preset".into(), "the preset is named by a word".into())),
+/// The base case: the preset with the overrides of `[base]` merged in. Every unknown
+/// or mistyped key is reported; `None` if there was one.
+fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case> {
+    let at_preset = [Step::Key("base"), Step::Key("preset")];
+    let case = match base.get("preset") {
+        None => preset::paper_case(preset::PaperType::Smooth),
+        Some(toml::Value::String(s)) if s == "paper" => preset::paper_case(preset::PaperType::Smooth),
+        Some(toml::Value::String(s)) => {
+            let hint = did_you_mean(s, ["paper"]);
+            report.value(&at_preset, "preset", format!("unknown preset `{s}`{hint}; built in: paper"));
+            return None;
+        }
+        Some(_) => {
+            report.value(&at_preset, "preset", "the preset is named by a word, e.g. \"paper\"");
+            return None;
+        }
     };
-    let case = match preset_name {
-        "paper" => preset::paper_case(preset::PaperType::Smooth),
-        other => return Err(("preset".into(), format!("unknown preset `{other}`; built in: paper"))),
-    };
-    let mut tree = serde_json::to_value(&case).map_err(|e| ("base".into(), e.to_string()))?;
+    let mut tree = serde_json::to_value(&case).ok()?;
     let mut overrides = base.clone();
     overrides.remove("preset");
-    let overrides = serde_json::to_value(&overrides).map_err(|e| ("base".into(), e.to_string()))?;
-    merge(&mut tree, &overrides, "base")?;
-    serde_json::from_value(tree).map_err(|e| {
-        let msg = e.to_string();
-        let key = msg.split('`').nth(1).unwrap_or("base").to_string();
-        (key, format!("in [base]: {msg}"))
-    })
+    let overrides = serde_json::to_value(&overrides).ok()?;
+    let before = report.problems.len();
+    merge(&mut tree, &overrides, &mut vec![], report);
+    if report.problems.len() > before {
+        return None;
+    }
+    match serde_json::from_value(tree) {
+        Ok(case) => Some(case),
+        Err(e) => {
+            let msg = e.to_string();
+            let key = msg.split('`').nth(1).unwrap_or("base").to_string();
+            report.key(&[Step::Key("base")], &key, format!("in [base]: {msg}"));
+            None
+        }
+    }
 }
 
-/// Merges `over` into `into`: tables field by field, anything else replaced. A key the
-/// model does not have is refused.
-fn merge(into: &mut Value, over: &Value, at: &str) -> Result<(), (String, String)> {
+/// One step of a path in the model tree.
+#[derive(Debug, Clone)]
+enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+fn steps(path: &[Seg]) -> Vec<Step<'_>> {
+    std::iter::once(Step::Key("base"))
+        .chain(path.iter().map(|s| match s {
+            Seg::Key(k) => Step::Key(k),
+            Seg::Index(i) => Step::Index(*i),
+        }))
+        .collect()
+}
+
+fn dotted(path: &[Seg]) -> String {
+    let parts: Vec<String> = path
+        .iter()
+        .map(|s| match s {
+            Seg::Key(k) => k.clone(),
+            Seg::Index(i) => i.to_string(),
+        })
+        .collect();
+    parts.join(".")
+}
+
+fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "nothing",
+        Value::Bool(_) => "true or false",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a word",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "a table",
+    }
+}
+
+/// Merges `over` into `into`: tables field by field, lists of tables element by element
+/// (each element starting from the preset's first), anything else replaced. A key the
+/// model does not have, or a value of the wrong kind, is reported at its place.
+fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Report) {
     match (into, over) {
         (Value::Object(a), Value::Object(b)) => {
             for (k, v) in b {
-                let path = format!("{at}.{k}");
+                path.push(Seg::Key(k.clone()));
                 match a.get_mut(k) {
-                    Some(slot) => merge(slot, v, &path)?,
+                    Some(slot) => merge(slot, v, path, report),
                     None => {
-                        let known: Vec<&String> = a.keys().collect();
-                        return Err((k.clone(), format!("unknown parameter `{path}`; known here: {known:?}")));
+                        let known: Vec<&str> = a.keys().map(String::as_str).collect();
+                        let hint = did_you_mean(k, known.iter().copied());
+                        let at = dotted(path);
+                        report.key(
+                            &steps(path),
+                            &at,
+                            format!("unknown parameter `{k}`{hint} (known here: {})", known.join(", ")),
+                        );
                     }
                 }
+                path.pop();
             }
-            Ok(())
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            let template = a.first().filter(|t| t.is_object()).cloned();
+            let mut merged = Vec::with_capacity(b.len());
+            for (i, item) in b.iter().enumerate() {
+                path.push(Seg::Index(i));
+                match (&template, item) {
+                    (Some(t), Value::Object(_)) => {
+                        let mut slot = t.clone();
+                        merge(&mut slot, item, path, report);
+                        merged.push(slot);
+                    }
+                    _ => merged.push(item.clone()),
+                }
+                path.pop();
+            }
+            *a = merged;
         }
         (slot, v) => {
-            *slot = v.clone();
-            Ok(())
+            let fits = matches!(
+                (&*slot, v),
+                (Value::Null, _)
+                    | (Value::Number(_), Value::Number(_))
+                    | (Value::Bool(_), Value::Bool(_))
+                    | (Value::String(_), Value::String(_))
+            );
+            if fits {
+                *slot = v.clone();
+            } else {
+                let at = dotted(path);
+                let (want, got) = (kind(slot), kind(v));
+                report.value(&steps(path), &at, format!("expects {want}, got {got} `{v}`"));
+            }
         }
     }
 }

@@ -87,6 +87,20 @@ pub enum Param {
     Path(String),
 }
 
+/// The parameters with a name of their own (everything else is a model path).
+pub const NAMED: [&str; 10] = [
+    "speed_ms",
+    "speed_kmh",
+    "irregularity",
+    "dip_depth_mm",
+    "dip_length_m",
+    "dip_centre_m",
+    "void_start_m",
+    "void_length_m",
+    "void_layer",
+    "integrator",
+];
+
 impl Param {
     pub fn parse(name: &str) -> Self {
         match name {
@@ -109,7 +123,12 @@ impl Param {
         matches!(self, Param::Irregularity | Param::VoidLayer | Param::Integrator)
     }
 
-    fn is_irregularity(&self) -> bool {
+    /// True for a model path rather than a named parameter.
+    pub fn is_path(&self) -> bool {
+        matches!(self, Param::Path(_))
+    }
+
+    pub(crate) fn is_irregularity(&self) -> bool {
         matches!(
             self,
             Param::Irregularity
@@ -155,7 +174,8 @@ pub fn set_path(tree: &mut Value, path: &str, v: f64) -> Result<(), String> {
             Value::Object(map) => {
                 let known: Vec<String> = map.keys().cloned().collect();
                 map.get_mut(part).ok_or_else(|| {
-                    format!("no parameter `{part}` under `{}`; known: {}", walked.join("."), known.join(", "))
+                    let hint = crate::study::source::did_you_mean(part, known.iter().map(String::as_str));
+                    format!("no parameter `{part}` under `{}`{hint} (known: {})", walked.join("."), known.join(", "))
                 })?
             }
             Value::Array(list) => {
