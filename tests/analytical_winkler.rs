@@ -32,6 +32,7 @@ fn deflection_under_load(with_dummy_slab: bool, element_m: f64) -> f64 {
     }
     case.layout = Layout { left_embankment_m: 45.0, spans: vec![], right_embankment_m: 45.0 };
     case.run.element_length_m = element_m;
+    case.run.max_advance_per_step = Some(0.5); // static only; keeps the step legal on fine meshes
     case.run.entry_margin_m = 40.0;
     let prepared = PreparedCase::new(&case).unwrap();
     let st = prepared.static_equilibrium(45.0).unwrap();

@@ -124,7 +124,7 @@ fn usage_errors_exit_2_with_a_clear_message() {
     let o = vtb(&["run", bad.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);
     assert_eq!(code(&o), 2);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bad.toml:5") && err.contains("speed_ms"), "{err}");
+    assert!(err.contains("bad.toml:6:9: key `speed_ms`"), "the range is pointed at: {err}");
     assert!(!dir.join("out").exists(), "nothing is written for a refused study");
 }
 

@@ -31,13 +31,40 @@ fn converged_peaks_are_the_same_for_both_schemes() {
 #[test]
 fn coarse_step_without_damping_is_warned_about() {
     let mut case = paper_case(PaperType::Smooth);
+    case.run.time_step_s = 0.002; // fine enough for the bridge's 41.7 Hz (below)
     assert!(case.validate().unwrap().is_empty(), "the preset (damped) is not warned about");
     case.run.integrator = Integrator::AverageAcceleration;
     let w = case.validate().unwrap();
     assert!(
-        matches!(w[..], [Warning::CoarseStepUndamped { advance_per_element }] if (advance_per_element - 0.5556).abs() < 1e-3)
+        matches!(w[..], [Warning::CoarseStepUndamped { advance_per_element }] if (advance_per_element - 0.2222).abs() < 1e-3),
+        "{w:?}"
     );
+    // More than an element per step: the contact would skip elements, refused.
     case.run.time_step_s = 0.01;
     case.run.element_length_m = 0.2;
-    assert!(matches!(case.validate().unwrap()[..], [Warning::StepSkipsElements { .. }]));
+    let e = case.validate().unwrap_err().to_string();
+    assert!(e.contains("run.time_step_s") && e.contains("skip elements"), "{e}");
+}
+
+#[test]
+fn time_step_too_coarse_for_the_acceleration_check_is_warned_about() {
+    // The paper's 30 m span: f1 = (π / 2L²) √(EI/m) = 4.634 Hz, f3 = 9 f1 = 41.71 Hz, so
+    // EN 1990 A2 asks for frequencies up to max(30, 1.5 f1, f3) = 41.71 Hz; the paper's
+    // 5 ms step gives 4.8 steps per period there (fewer than 5: warned).
+    let case = paper_case(PaperType::Smooth);
+    let span = &case.layout.spans[0];
+    let f = vtb::model::case::acceleration_check_frequency_hz(std::slice::from_ref(span));
+    common::assert_close("frequency of interest", f, 41.71, 1e-3);
+    let w = case.validate().unwrap();
+    assert!(
+        matches!(w[..], [Warning::CoarseForFrequency { frequency_hz, .. }] if (frequency_hz - 41.71).abs() < 0.05),
+        "{w:?}"
+    );
+    // A short stiff span is governed by the 30 Hz floor.
+    let mut stiff = *span;
+    stiff.length_m = 5.0;
+    stiff.section.second_moment_m4 = 1e-3;
+    let f1 = std::f64::consts::PI / (2.0 * 25.0) * (stiff.section.flexural_rigidity_nm2() / 1.2e4).sqrt();
+    assert!(9.0 * f1 < 30.0);
+    common::assert_close("30 Hz floor", vtb::model::case::acceleration_check_frequency_hz(&[stiff]), 30.0, 1e-12);
 }

@@ -118,5 +118,8 @@ fn bad_studies_are_refused_with_file_line_and_key() {
     assert!(e.contains("unknown peak column `bridge_acc`"), "{e}");
     // A case that expands but is unphysical is refused before anything runs.
     let e = refusal(&format!("{BASE}[[axis]]\nname = \"vehicle.car_body_mass_kg\"\nvalues = [40000, -1]\n"));
-    assert!(e.contains("grid.toml:5:8") && e.contains("1 of 2 cases (1)") && e.contains("vehicle.car_body_mass_kg = -1"), "{e}");
+    assert!(
+        e.contains("grid.toml:5:8") && e.contains("1 of 2 cases: 1]") && e.contains("vehicle.car_body_mass_kg = -1"),
+        "{e}"
+    );
 }

@@ -30,8 +30,9 @@ pub enum Warning {
     /// The wheel crosses a large part of an element per step with a scheme that does not
     /// damp the mesh modes this excites.
     CoarseStepUndamped { advance_per_element: f64 },
-    /// The wheel crosses more than an element per step.
-    StepSkipsElements { advance_per_element: f64 },
+    /// The time step resolves the highest bridge frequency an acceleration check needs
+    /// with fewer than [`MIN_STEPS_PER_PERIOD`] steps per period.
+    CoarseForFrequency { time_step_s: f64, frequency_hz: f64, period_error: f64 },
 }
 
 impl std::fmt::Display for Warning {
@@ -44,10 +45,15 @@ impl std::fmt::Display for Warning {
                  integrator damped_newmark or a smaller time step",
                 COARSE_STEP_ADVANCE
             ),
-            Warning::StepSkipsElements { advance_per_element } => write!(
+            Warning::CoarseForFrequency { time_step_s, frequency_hz, period_error } => write!(
                 f,
-                "the wheel advances {advance_per_element:.2} element lengths per time step (v dt / h > 1): the \
-                 contact skips elements; reduce the time step"
+                "run.time_step_s = {time_step_s} s gives {:.1} steps per period at {frequency_hz:.1} Hz, the highest \
+                 bridge frequency the deck-acceleration check asks for (max(30 Hz, 1.5 f1, f3), EN 1990 A2, \
+                 A2.4.4.2.1); the average-acceleration period error there is {:.1} %: use a step of at most {:.2} ms \
+                 to resolve it",
+                1.0 / (time_step_s * frequency_hz),
+                100.0 * period_error,
+                1e3 / (MIN_STEPS_PER_PERIOD * frequency_hz)
             ),
         }
     }
@@ -58,6 +64,31 @@ pub const MAX_ELEMENTS: usize = 1_000_000;
 
 /// `v dt / h` above which an undamped Newmark scheme rings visibly (DESIGN.md section 2).
 pub const COARSE_STEP_ADVANCE: f64 = 0.1;
+
+/// Fewest time steps per period of the highest frequency of interest before a warning:
+/// at 5 steps the average-acceleration scheme lengthens the period by 3.4 %
+/// (`T̄/T = (ω dt/2) / atan(ω dt/2)`, Hughes, *The Finite Element Method*, 2000, 9.3).
+pub const MIN_STEPS_PER_PERIOD: f64 = 5.0;
+
+/// Frequency (Hz) up to which EN 1990 A2, A2.4.4.2.1 asks for the deck acceleration of a
+/// beam: `max(30 Hz, 1.5 f1, f3)`, with `f1`, `f3` its first and third bending frequencies.
+pub fn acceleration_check_frequency_hz(spans: &[super::bridge::Span]) -> f64 {
+    use std::f64::consts::PI;
+    let (f1, f3) = match spans {
+        [one] => {
+            let f = |n: f64| {
+                n * n * PI / (2.0 * one.length_m.powi(2))
+                    * (one.section.flexural_rigidity_nm2() / one.section.mass_per_length_kg_per_m).sqrt()
+            };
+            (f(1.0), f(3.0))
+        }
+        many => {
+            let w = crate::fe::rayleigh::continuous_beam_frequencies(many, 8);
+            (w[0] / (2.0 * PI), w.get(2).copied().unwrap_or(w[w.len() - 1]) / (2.0 * PI))
+        }
+    };
+    30f64.max(1.5 * f1).max(f3)
+}
 
 impl Case {
     /// Checks every parameter; returns the warnings of a legal case.
@@ -151,12 +182,37 @@ impl Case {
         }
 
         let mut warnings = vec![];
-        let advance = self.run.max_speed_m_per_s(end - start) * self.run.effective_time_step_s(end - start)
-            / self.run.element_length_m;
+        let dt = self.run.effective_time_step_s(end - start);
+        let advance = self.run.max_speed_m_per_s(end - start) * dt / self.run.element_length_m;
         if advance > 1.0 {
-            warnings.push(Warning::StepSkipsElements { advance_per_element: advance });
-        } else if advance > COARSE_STEP_ADVANCE && !self.run.integrator.is_dissipative() {
+            return Err(ModelError::invalid(
+                "run.time_step_s",
+                dt,
+                format!(
+                    "at most {:.3e} s: at {:.2} m/s the wheel would cross {advance:.2} elements of {} m per step and \
+                     the contact would skip elements (or set run.max_advance_per_step)",
+                    self.run.element_length_m / self.run.max_speed_m_per_s(end - start),
+                    self.run.max_speed_m_per_s(end - start),
+                    self.run.element_length_m
+                ),
+            ));
+        }
+        if advance > COARSE_STEP_ADVANCE && !self.run.integrator.is_dissipative() {
             warnings.push(Warning::CoarseStepUndamped { advance_per_element: advance });
+        }
+        let frequency_hz = self
+            .layout
+            .beams()
+            .into_iter()
+            .map(|b| acceleration_check_frequency_hz(&self.layout.spans[b]))
+            .fold(0.0, f64::max);
+        if frequency_hz > 0.0 && dt * frequency_hz > 1.0 / MIN_STEPS_PER_PERIOD {
+            let half = std::f64::consts::PI * frequency_hz * dt;
+            warnings.push(Warning::CoarseForFrequency {
+                time_step_s: dt,
+                frequency_hz,
+                period_error: half / half.atan() - 1.0,
+            });
         }
         Ok(warnings)
     }

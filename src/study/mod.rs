@@ -5,17 +5,17 @@
 
 mod error;
 pub mod file;
-pub mod source;
 pub mod params;
 pub mod runner;
+pub mod source;
 
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};
 
 use crate::model::{Case, preset};
-use source::{Position, SourceMap, Step, did_you_mean};
 use serde_json::Value;
+use source::{Position, SourceMap, Step, did_you_mean};
 use std::path::{Path, PathBuf};
 
 /// Largest grid accepted; a larger one is almost surely a mistyped range.
@@ -312,14 +312,16 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
     }
     let n_cases = cases.len() + invalid.iter().map(|(_, _, c)| c.len()).sum::<usize>();
     for (message, culprit, hit) in invalid {
-        let which = if hit.len() == n_cases {
-            format!("all {n_cases} cases")
+        let which = if n_cases == 1 {
+            String::new()
+        } else if hit.len() == n_cases {
+            format!(" [all {n_cases} cases]")
         } else {
             let shown: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
             let more = if hit.len() > 5 { format!(" and {} more", hit.len() - 5) } else { String::new() };
-            format!("{} of {n_cases} cases ({}{more})", hit.len(), shown.join(", "))
+            format!(" [{} of {n_cases} cases: {}{more}]", hit.len(), shown.join(", "))
         };
-        let message = format!("{message} [{which}]");
+        let message = format!("{message}{which}");
         match culprit {
             Some(key) => {
                 let at = locate_parameter(report.map, &key, &file);
@@ -331,20 +333,44 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
 
-/// The study key that sets model parameter `parameter` in a case, if one does.
+/// The study key that sets model parameter `parameter` in a case: the axis or case entry
+/// that sets it, else its own dotted path (for `[base]`); `None` for a problem of several
+/// parameters together.
 fn culprit_key(parameter: &str, assignments: &[(String, AxisValue)]) -> Option<String> {
-    let set_by = |n: &str| match n {
-        "speed_ms" | "speed_kmh" => "run.speed_m_per_s".to_string(),
-        "integrator" => "run.integrator".to_string(),
-        other => other.to_string(),
+    if parameter.contains(' ') {
+        return None;
+    }
+    // `layout.spans[0].length_m` is written `layout.spans.0.length_m` in a study.
+    let dotted = parameter.replace('[', ".").replace(']', "");
+    let named = match dotted.as_str() {
+        p if p.starts_with("irregularities.dips.") => match p.rsplit('.').next() {
+            Some("centre_m") => Some("dip_centre_m"),
+            Some("depth_m") => Some("dip_depth_mm"),
+            Some("length_m") => Some("dip_length_m"),
+            _ => None,
+        },
+        p if p.starts_with("irregularities.voids.") => match p.rsplit('.').next() {
+            Some("start_m") => Some("void_start_m"),
+            Some("length_m") => Some("void_length_m"),
+            _ => Some("void_layer"),
+        },
+        "run.speed_m_per_s" => Some("speed_ms"),
+        _ => None,
     };
-    let root = parameter.split('[').next().unwrap_or(parameter);
-    assignments
-        .iter()
-        .rev()
-        .find(|(n, _)| set_by(n) == root || (Param::parse(n).is_irregularity() && root.starts_with("irregularities")))
-        .map(|(n, _)| n.clone())
-        .or_else(|| Some(root.to_string()))
+    let sets = |n: &str| {
+        n == dotted
+            || Some(n) == named
+            || (named == Some("speed_ms") && n == "speed_kmh")
+            || (dotted.starts_with("run.integrator") && n == "integrator")
+    };
+    let found = assignments.iter().rev().find(|(n, _)| sets(n)).map(|(n, _)| n.clone());
+    let irregular = || {
+        dotted
+            .starts_with("irregularities")
+            .then(|| assignments.iter().find(|(n, _)| n == "irregularity").map(|(n, _)| n.clone()))
+            .flatten()
+    };
+    found.or_else(irregular).or(Some(dotted))
 }
 
 /// Where `key` is set in the file: an axis or case entry of that name, or its path in
@@ -388,13 +414,17 @@ fn check_bound(b: &Bound) -> Result<(), (&'static str, String)> {
     if crate::output::columns::peak_column(&b.column).is_none() {
         let names: Vec<&str> = crate::output::columns::PEAK_COLUMNS.iter().map(|c| c.name).collect();
         let hint = did_you_mean(&b.column, names.iter().copied());
-        return Err(("column", format!("unknown peak column `{}`{hint}; bounds apply to: {}", b.column, names.join(", "))));
+        return Err((
+            "column",
+            format!("unknown peak column `{}`{hint}; bounds apply to: {}", b.column, names.join(", ")),
+        ));
     }
     match (b.min, b.max) {
         (None, None) => Err(("column", "a bound needs `max`, `min` or both".into())),
-        (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => {
-            Err((if hi.is_some_and(|v| !v.is_finite()) { "max" } else { "min" }, "bounds must be finite numbers".into()))
-        }
+        (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => Err((
+            if hi.is_some_and(|v| !v.is_finite()) { "max" } else { "min" },
+            "bounds must be finite numbers".into(),
+        )),
         (Some(lo), Some(hi)) if lo > hi => Err(("min", format!("min = {lo} is above max = {hi}"))),
         _ => Ok(()),
     }
@@ -530,7 +560,8 @@ fn kind(v: &Value) -> &'static str {
 }
 
 /// Merges `over` into `into`: tables field by field, lists of tables element by element
-/// (each element starting from the preset's first), anything else replaced. A key the
+/// (each element starting from the preset's first), a table with index keys into the
+/// elements it names, anything else replaced. A key the
 /// model does not have, or a value of the wrong kind, is reported at its place.
 fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Report) {
     match (into, over) {
@@ -548,6 +579,20 @@ fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Repor
                             &at,
                             format!("unknown parameter `{k}`{hint} (known here: {})", known.join(", ")),
                         );
+                    }
+                }
+                path.pop();
+            }
+        }
+        // `layout.spans.0.damping_ratio = 0.01`: list elements by index, as on an axis.
+        (Value::Array(a), Value::Object(b)) if b.keys().all(|k| k.parse::<usize>().is_ok()) => {
+            for (k, v) in b {
+                path.push(Seg::Key(k.clone()));
+                match k.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                    Some(slot) => merge(slot, v, path, report),
+                    None => {
+                        let (at, len) = (dotted(path), a.len());
+                        report.key(&steps(path), &at, format!("the list has {len} elements: index it with 0..{len}"));
                     }
                 }
                 path.pop();
