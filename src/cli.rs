@@ -15,7 +15,8 @@ pub enum Command {
     /// Run every case of a study; write peaks.parquet, peaks.csv, summary.md, manifest.json.
     ///
     /// Exit codes: 0 all cases ran and all bounds held; 3 a bound was exceeded; 1 a case
-    /// failed (the others are still written); 2 usage or study file error.
+    /// failed (the others are still written); 2 usage or study file error; 130 stopped by
+    /// Ctrl-C or SIGTERM (finished cases kept for --resume, no table written).
     Run {
         /// The study file (TOML).
         study: PathBuf,
@@ -25,9 +26,14 @@ pub enum Command {
         /// Worker threads; 0 = all cores.
         #[arg(long, default_value_t = 0)]
         threads: usize,
-        /// Run only shard I of N (0-based): cases with index % N == I.
+        /// Run only shard I of N (0-based): cases with index % N == I. Inside a Slurm job
+        /// array it defaults to SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT.
         #[arg(long, value_name = "I/N", value_parser = parse_shard)]
         shard: Option<(usize, usize)>,
+        /// Keep the cases an interrupted run of this study already finished in the output
+        /// folder (its progress/ part files) and run only the others.
+        #[arg(long)]
+        resume: bool,
         /// Expand and validate the study, print the cases, run nothing.
         #[arg(long)]
         dry_run: bool,
@@ -63,7 +69,7 @@ pub enum Command {
     },
 }
 
-fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s.split_once('/').ok_or("expected I/N, e.g. 0/4")?;
     let (i, n): (usize, usize) =
         (i.parse().map_err(|_| "I is not a number")?, n.parse().map_err(|_| "N is not a number")?);

@@ -31,7 +31,7 @@ fn converged_peaks_are_the_same_for_both_schemes() {
 #[test]
 fn coarse_step_without_damping_is_warned_about() {
     let mut case = paper_case(PaperType::Smooth);
-    case.run.time_step_s = 0.002; // fine enough for the bridge's 41.7 Hz (below)
+    case.run.time_step_s = 0.002; // 12 steps per period of the bridge's 41.7 Hz (below)
     assert!(case.validate().unwrap().is_empty(), "the preset (damped) is not warned about");
     case.run.integrator = Integrator::AverageAcceleration;
     let w = case.validate().unwrap();
@@ -50,14 +50,16 @@ fn coarse_step_without_damping_is_warned_about() {
 fn time_step_too_coarse_for_the_acceleration_check_is_warned_about() {
     // The paper's 30 m span: f1 = (π / 2L²) √(EI/m) = 4.634 Hz, f3 = 9 f1 = 41.71 Hz, so
     // EN 1990 A2 asks for frequencies up to max(30, 1.5 f1, f3) = 41.71 Hz; the paper's
-    // 5 ms step gives 4.8 steps per period there (fewer than 5: warned).
+    // 5 ms step gives 4.8 steps per period there (fewer than 10: warned), and average
+    // acceleration's period error there is (ω dt/2)/atan(ω dt/2) - 1 = 12.9 %.
     let case = paper_case(PaperType::Smooth);
     let span = &case.layout.spans[0];
     let f = vtb::model::case::acceleration_check_frequency_hz(std::slice::from_ref(span));
     common::assert_close("frequency of interest", f, 41.71, 1e-3);
     let w = case.validate().unwrap();
     assert!(
-        matches!(w[..], [Warning::CoarseForFrequency { frequency_hz, .. }] if (frequency_hz - 41.71).abs() < 0.05),
+        matches!(w[..], [Warning::CoarseForFrequency { frequency_hz, period_error, .. }]
+            if (frequency_hz - 41.71).abs() < 0.05 && (period_error - 0.129).abs() < 0.001),
         "{w:?}"
     );
     // A short stiff span is governed by the 30 Hz floor.

@@ -152,8 +152,8 @@ values = ["damped_newmark", "wilson_theta"]
     assert_eq!(study.cases.len(), 4);
     assert_eq!(study.cases[3].case.train.count, 3);
     assert_eq!(study.cases[3].case.run.integrator, Integrator::WilsonTheta { theta: 1.4 });
-    let options = vtb::study::runner::RunOptions { threads: 2, progress: false };
-    let outcomes = vtb::study::runner::run_cases(&study.cases, options).unwrap();
+    let options = vtb::study::runner::RunOptions { threads: 2, ..Default::default() };
+    let outcomes = vtb::study::runner::run_cases(&study.cases, options).unwrap().outcomes;
     let table = vtb::output::table::PeakTable::from_outcomes(&study, &study.cases, &outcomes);
     let front_min = table.numbers("contact_front_min_kn").unwrap();
     for k in 0..3 {

@@ -35,6 +35,16 @@ pub enum Warning {
     CoarseForFrequency { time_step_s: f64, frequency_hz: f64, period_error: f64 },
 }
 
+impl Warning {
+    /// A name for the kind of warning, the same whatever its numbers.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Warning::CoarseStepUndamped { .. } => "coarse_step_undamped",
+            Warning::CoarseForFrequency { .. } => "coarse_for_frequency",
+        }
+    }
+}
+
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -66,9 +76,10 @@ pub const MAX_ELEMENTS: usize = 1_000_000;
 pub const COARSE_STEP_ADVANCE: f64 = 0.1;
 
 /// Fewest time steps per period of the highest frequency of interest before a warning:
-/// at 5 steps the average-acceleration scheme lengthens the period by 3.4 %
-/// (`T̄/T = (ω dt/2) / atan(ω dt/2)`, Hughes, *The Finite Element Method*, 2000, 9.3).
-pub const MIN_STEPS_PER_PERIOD: f64 = 5.0;
+/// at 10 steps the average-acceleration scheme lengthens the period by 3.3 %
+/// (`T̄/T = (ω dt/2) / atan(ω dt/2)`; Chopra, *Dynamics of Structures*, 4th ed., 5.5.2,
+/// recommends `dt <= T/10`).
+pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
 
 /// Frequency (Hz) up to which EN 1990 A2, A2.4.4.2.1 asks for the deck acceleration of a
 /// beam: `max(30 Hz, 1.5 f1, f3)`, with `f1`, `f3` its first and third bending frequencies.

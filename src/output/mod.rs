@@ -4,6 +4,7 @@
 pub mod atomic;
 pub mod bounds;
 pub mod columns;
+pub mod json_float;
 #[cfg(feature = "tables")]
 pub mod parquet;
 pub mod peaks;

@@ -8,9 +8,13 @@ use serde::{Deserialize, Serialize};
 /// Largest and smallest value of a signal, with their times.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Extremes {
+    #[serde(with = "super::json_float")]
     pub max: f64,
+    #[serde(with = "super::json_float")]
     pub t_max_s: f64,
+    #[serde(with = "super::json_float")]
     pub min: f64,
+    #[serde(with = "super::json_float")]
     pub t_min_s: f64,
 }
 

@@ -114,7 +114,10 @@ impl PeakTable {
         let status_message: Vec<(String, String)> = cases
             .iter()
             .map(|c| match outcomes.iter().find(|o| o.index == c.index).map(|o| &o.result) {
-                Some(Ok(_)) => (STATUS_OK.into(), c.warnings.join("; ")),
+                Some(Ok(_)) => {
+                    let texts: Vec<String> = c.warnings.iter().map(|w| w.to_string()).collect();
+                    (STATUS_OK.into(), texts.join("; "))
+                }
                 Some(Err(e)) => (STATUS_FAILED.into(), e.clone()),
                 None => (STATUS_FAILED.into(), "not run".into()),
             })

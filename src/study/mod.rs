@@ -5,6 +5,8 @@
 
 mod error;
 pub mod file;
+pub mod fingerprint;
+pub mod journal;
 pub mod params;
 pub mod runner;
 pub mod source;
@@ -21,6 +23,9 @@ use std::path::{Path, PathBuf};
 /// Largest grid accepted; a larger one is almost surely a mistyped range.
 pub const MAX_CASES: usize = 100_000;
 
+/// Most distinct reasons for invalid cases listed; the rest are counted.
+const MAX_REASONS: usize = 20;
+
 /// One case of a study, ready to run.
 #[derive(Debug, Clone)]
 pub struct StudyCase {
@@ -31,7 +36,7 @@ pub struct StudyCase {
     /// One value per study column (`None` where this case does not set it).
     pub values: Vec<Option<AxisValue>>,
     pub case: Case,
-    pub warnings: Vec<String>,
+    pub warnings: Vec<crate::model::Warning>,
 }
 
 /// A loaded, expanded and validated study.
@@ -263,12 +268,16 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
 
     // Expansion: nested loops, last axis fastest.
     let mut cases = Vec::with_capacity(grid);
-    let mut invalid: Vec<(String, Option<String>, Vec<usize>)> = vec![]; // message, culprit key, cases
+    // Distinct reasons (message, culprit key) with the cases they hit, in order of first
+    // appearance; the map finds a reason's entry without a scan.
+    let mut invalid: Vec<(String, Option<String>, Vec<usize>)> = vec![];
+    let mut reason_at: std::collections::HashMap<(String, Option<String>), usize> = Default::default();
+    let mut n_invalid = 0;
     let sizes: Vec<usize> = axes.iter().map(|(_, v)| v.len()).collect();
     let per_entry: usize = sizes.iter().product();
     for (entry_name, sets) in &entries {
         for flat in 0..per_entry {
-            let index = cases.len() + invalid.iter().map(|(_, _, c)| c.len()).sum::<usize>();
+            let index = cases.len() + n_invalid;
             let mut assignments: Vec<(String, AxisValue)> = sets.clone();
             let mut rest = flat;
             let mut picks = vec![0; axes.len()];
@@ -296,22 +305,37 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
                         .iter()
                         .map(|c| assignments.iter().find(|(n, _)| n == c).map(|(_, v)| v.clone()))
                         .collect();
-                    let warnings = warnings.iter().map(|w| w.to_string()).collect();
                     cases.push(StudyCase { index, name, values, case, warnings });
                 }
                 Err((message, parameter)) => {
                     // The same reason for many cases is said once, with the cases it hits.
                     let culprit = parameter.and_then(|p| culprit_key(&p, &assignments));
-                    match invalid.iter_mut().find(|(m, k, _)| *m == message && *k == culprit) {
-                        Some((_, _, hit)) => hit.push(index),
-                        None => invalid.push((message, culprit, vec![index])),
+                    n_invalid += 1;
+                    match reason_at.get(&(message.clone(), culprit.clone())) {
+                        Some(&k) => invalid[k].2.push(index),
+                        None => {
+                            reason_at.insert((message.clone(), culprit.clone()), invalid.len());
+                            invalid.push((message, culprit, vec![index]));
+                        }
                     }
                 }
             }
         }
     }
-    let n_cases = cases.len() + invalid.iter().map(|(_, _, c)| c.len()).sum::<usize>();
-    for (message, culprit, hit) in invalid {
+    let n_cases = cases.len() + n_invalid;
+    let n_reasons = invalid.len();
+    if n_reasons > MAX_REASONS {
+        let hidden: usize = invalid[MAX_REASONS..].iter().map(|(_, _, c)| c.len()).sum();
+        report.problems.push(Problem {
+            at: None,
+            key: None,
+            message: format!(
+                "and {} more reasons like those above, in {hidden} more cases (fix those first)",
+                n_reasons - MAX_REASONS
+            ),
+        });
+    }
+    for (message, culprit, hit) in invalid.into_iter().take(MAX_REASONS) {
         let which = if n_cases == 1 {
             String::new()
         } else if hit.len() == n_cases {

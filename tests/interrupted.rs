@@ -1,0 +1,158 @@
+//! Interrupted studies lose nothing: a run killed part-way (SIGKILL, SIGINT) and resumed
+//! gives the same table, byte for byte, as a run that was never interrupted.
+//!
+//! TEST GOAL: real `vtb` processes on a 48-case study. Reference: the uninterrupted run of
+//! the same study (itself run on 1 and on 2 threads, and twice, with identical bytes).
+
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output};
+use std::time::{Duration, Instant};
+
+const STUDY: &str = r#"
+name = "interrupt"
+[base]
+preset = "paper"
+run.element_length_m = 0.5
+layout.left_embankment_m = 25.0
+layout.right_embankment_m = 25.0
+layout.spans = [{ length_m = 10.0 }]
+[[axis]]
+name = "irregularity"
+values = ["smooth", "dip", "void"]
+[[axis]]
+name = "speed_ms"
+range = { start = 20, stop = 35, step = 1 }
+"#;
+
+const N_CASES: usize = 48;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vtb-int-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn study(dir: &Path) -> PathBuf {
+    let p = dir.join("interrupt.toml");
+    std::fs::write(&p, STUDY).unwrap();
+    p
+}
+
+fn run(study: &Path, out: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn spawn(study: &Path, out: &Path) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Finished cases recorded so far in `out`'s part files (whole lines only).
+fn recorded(out: &Path) -> usize {
+    let Ok(dir) = std::fs::read_dir(out.join("progress")) else { return 0 };
+    dir.filter_map(|e| std::fs::File::open(e.ok()?.path()).ok())
+        .map(|f| std::io::BufReader::new(f).lines().map_while(Result::ok).count())
+        .sum()
+}
+
+/// Waits until at least `n` cases are recorded, then sends `signal` to the process.
+fn interrupt_after(child: &mut Child, out: &Path, n: usize, signal: &str) {
+    let t0 = Instant::now();
+    while recorded(out) < n {
+        assert!(t0.elapsed() < Duration::from_secs(120), "the run recorded no progress");
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let ok = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success();
+    assert!(ok, "kill {signal}");
+}
+
+fn tables(out: &Path) -> (Vec<u8>, Vec<u8>) {
+    (std::fs::read(out.join("peaks.csv")).unwrap(), std::fs::read(out.join("peaks.parquet")).unwrap())
+}
+
+#[test]
+fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
+    let dir = scratch("resume");
+    let study = study(&dir);
+
+    // Reference, and its determinism: 2 threads, 1 thread, and a rerun agree byte for byte.
+    let whole = dir.join("whole");
+    assert_eq!(run(&study, &whole, &["--threads", "2"]).status.code(), Some(0));
+    let reference = tables(&whole);
+    let csv = String::from_utf8_lossy(&reference.0).into_owned();
+    assert_eq!(csv.lines().count(), N_CASES + 1, "{csv}");
+    let one = dir.join("one-thread");
+    assert_eq!(run(&study, &one, &["--threads", "1"]).status.code(), Some(0));
+    assert_eq!(tables(&one), reference, "1 and 2 threads give identical tables");
+    assert_eq!(run(&study, &one, &["--threads", "1"]).status.code(), Some(0));
+    assert_eq!(tables(&one), reference, "a rerun gives identical tables");
+    assert!(!one.join("progress").exists(), "a finished run leaves no part files");
+
+    // SIGKILL part-way: no table, the finished cases are on disk.
+    let out = dir.join("killed");
+    let mut child = spawn(&study, &out);
+    interrupt_after(&mut child, &out, 5, "-KILL");
+    child.wait().unwrap();
+    assert!(!out.join("peaks.csv").exists() && !out.join("peaks.parquet").exists(), "no table from a killed run");
+    let after_kill = recorded(&out);
+    assert!((5..N_CASES).contains(&after_kill), "{after_kill} cases recorded");
+
+    // Resume, and interrupt that with SIGINT: it stops cleanly, keeps what finished, says how to go on.
+    let mut child = spawn_resume(&study, &out);
+    interrupt_after(&mut child, &out, after_kill + 5, "-INT");
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("resuming") && err.contains("interrupted:") && err.contains("--resume"), "{err}");
+    assert!(!out.join("peaks.csv").exists(), "no table from an interrupted run");
+    let after_int = recorded(&out);
+    assert!(after_int > after_kill && after_int < N_CASES, "{after_kill} -> {after_int}");
+
+    // The last resume runs only the missing cases and gives the reference table.
+    let o = run(&study, &out, &["--resume", "--threads", "2"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains(&format!("{after_int} of {N_CASES} cases already done")), "{err}");
+    assert_eq!(tables(&out), reference, "the resumed table is the uninterrupted one");
+    assert!(!out.join("progress").exists());
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["resumed_cases"], after_int);
+}
+
+fn spawn_resume(study: &Path, out: &Path) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1", "--resume"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+#[test]
+fn a_changed_case_is_not_taken_from_an_old_record() {
+    // Resume after editing the study: only cases whose model is unchanged are reused.
+    let dir = scratch("changed");
+    let study_path = study(&dir);
+    let out = dir.join("out");
+    let mut child = spawn(&study_path, &out);
+    interrupt_after(&mut child, &out, 3, "-KILL");
+    child.wait().unwrap();
+    std::fs::write(&study_path, STUDY.replace("length_m = 10.0", "length_m = 12.0")).unwrap();
+    let o = run(&study_path, &out, &["--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains(&format!("0 of {N_CASES} cases already done")), "{err}");
+    let fresh = dir.join("fresh");
+    assert_eq!(run(&study_path, &fresh, &[]).status.code(), Some(0));
+    assert_eq!(tables(&out), tables(&fresh));
+}
