@@ -29,6 +29,41 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Simulate { study, case, out } => simulate_case(&study, &case, out),
         Command::Check { table, bounds } => check(&table, &bounds),
         Command::Merge { dirs, out } => merge(&dirs, &out),
+        Command::Slurm {
+            study,
+            shards,
+            out,
+            max_parallel,
+            cpus_per_task,
+            partition,
+            time,
+            mem,
+            account,
+            sbatch_options,
+            submit,
+            dry_run,
+        } => {
+            let study_file = study;
+            let study = load(&study_file)?;
+            let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+            let job = crate::slurm::ArrayJob {
+                name: study.name.clone(),
+                vtb: std::env::current_exe().context("cannot find the vtb binary's own path")?,
+                study: std::fs::canonicalize(&study_file)
+                    .with_context(|| format!("cannot resolve {}", study_file.display()))?,
+                out: std::path::absolute(&out).with_context(|| format!("cannot resolve {}", out.display()))?,
+                cases: study.cases.len(),
+                shards,
+                max_parallel,
+                cpus_per_task,
+                partition,
+                time,
+                mem,
+                account,
+                extra: sbatch_options,
+            };
+            slurm_command(&job, submit, dry_run)
+        }
     }
 }
 
@@ -190,48 +225,92 @@ fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let mut outcomes = done;
     outcomes.extend(report.outcomes);
     outcomes.sort_by_key(|o| o.index);
-
-    let table = PeakTable::from_outcomes(&study, &cases, &outcomes);
-    let violations = bounds::check_bounds(&table, study.bounds())?;
-    parquet::write_tables(&out, &table)?;
-    let head = summary::SummaryHeader {
-        name: &study.name,
-        description: study.file.description.as_deref(),
+    if shard.is_some() {
+        // The part a merge reads: every outcome exactly as computed.
+        let lines: Vec<String> = cases
+            .iter()
+            .zip(&outcomes)
+            .map(|(c, o)| serde_json::to_string(&journal::Record::of(c, o)))
+            .collect::<Result<_, _>>()?;
+        write_text(&out.join(OUTCOMES_FILE), &(lines.join("\n") + "\n"))?;
+    }
+    let run = RunFacts {
+        study_file: path.display().to_string(),
+        started_unix_s: started.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
         wall_s,
         threads: n_threads,
+        extra: serde_json::json!({
+            "shard": shard.map(|(i, n)| format!("{i}/{n}")),
+            "case_indices": cases.iter().map(|c| c.index).collect::<Vec<_>>(),
+            "resumed_cases": n_resumed,
+        }),
     };
-    write_text(&out.join("summary.md"), &summary::summary_markdown(&head, &table, study.bounds(), &violations))?;
-    let failed = table.failed_rows();
-    let manifest = serde_json::json!({
-        "study_file": path.display().to_string(),
-        "study": study.text,
-        "study_fingerprint": fingerprint::study_fingerprint(&study),
-        "vtb_version": env!("CARGO_PKG_VERSION"),
-        "started_unix_s": started.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
-        "threads": n_threads,
-        "shard": shard.map(|(i, n)| format!("{i}/{n}")),
-        "study_cases": study.cases.len(),
-        "cases": cases.len(),
-        "case_indices": cases.iter().map(|c| c.index).collect::<Vec<_>>(),
-        "resumed_cases": n_resumed,
-        "failed": failed.len(),
-        "bound_violations": violations.len(),
-        "wall_time_s": wall_s,
-        "solver_time_s": outcomes.iter().map(|o| o.solve_s).sum::<f64>(),
-        "initial_state": "each case's run.initial_state (static_equilibrium unless set)",
-    });
-    write_text(&out.join("manifest.json"), &serde_json::to_string_pretty(&manifest)?)?;
+    let code = write_results(&out, &study, &cases, &outcomes, &run)?;
     journal::clear(&out).with_context(|| format!("cannot remove {}", journal::progress_dir(&out).display()))?;
-
     eprintln!(
-        "{}: {} cases in {wall_s:.2} s ({:.1} cases/s), {} failed, {} bound violations -> {}",
+        "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
         study.name,
         cases.len(),
         todo.len() as f64 / wall_s.max(1e-9),
-        failed.len(),
-        violations.len(),
         out.display()
     );
+    Ok(code)
+}
+
+/// The file of a shard's outcomes, one JSON record per case, that `vtb merge` reads.
+pub const OUTCOMES_FILE: &str = "outcomes.jsonl";
+
+/// Facts about how a table was made, for its manifest and summary.
+struct RunFacts {
+    study_file: String,
+    started_unix_s: u64,
+    wall_s: f64,
+    threads: usize,
+    /// More manifest entries.
+    extra: serde_json::Value,
+}
+
+/// Writes peaks.parquet, peaks.csv, summary.md and manifest.json (each whole or not at
+/// all) for `cases` of `study` and their `outcomes`, and says which cases failed and
+/// which bounds were exceeded; returns the exit code of that.
+fn write_results(
+    out: &Path,
+    study: &Study,
+    cases: &[crate::study::StudyCase],
+    outcomes: &[runner::CaseOutcome],
+    run: &RunFacts,
+) -> Result<ExitCode> {
+    let table = PeakTable::from_outcomes(study, cases, outcomes);
+    let violations = bounds::check_bounds(&table, study.bounds())?;
+    parquet::write_tables(out, &table)?;
+    let head = summary::SummaryHeader {
+        name: &study.name,
+        description: study.file.description.as_deref(),
+        wall_s: run.wall_s,
+        threads: run.threads,
+    };
+    write_text(&out.join("summary.md"), &summary::summary_markdown(&head, &table, study.bounds(), &violations))?;
+    let failed = table.failed_rows();
+    let mut manifest = serde_json::json!({
+        "study_file": run.study_file,
+        "study": study.text,
+        "study_fingerprint": fingerprint::study_fingerprint(study),
+        "vtb_version": env!("CARGO_PKG_VERSION"),
+        "started_unix_s": run.started_unix_s,
+        "threads": run.threads,
+        "study_cases": study.cases.len(),
+        "cases": cases.len(),
+        "failed": failed.len(),
+        "bound_violations": violations.len(),
+        "wall_time_s": run.wall_s,
+        "solver_time_s": outcomes.iter().map(|o| o.solve_s).sum::<f64>(),
+        "initial_state": "each case's run.initial_state (static_equilibrium unless set)",
+    });
+    if let (Some(m), Some(extra)) = (manifest.as_object_mut(), run.extra.as_object()) {
+        m.extend(extra.clone());
+    }
+    write_text(&out.join("manifest.json"), &serde_json::to_string_pretty(&manifest)?)?;
+    eprintln!("{} rows, {} failed, {} bound violations", table.n_rows(), failed.len(), violations.len());
     exit_for(&table, &failed, &violations)
 }
 
@@ -317,46 +396,227 @@ fn simulate_case(path: &Path, which: &str, out: Option<PathBuf>) -> Result<ExitC
     Ok(ExitCode::from(EXIT_OK))
 }
 
+/// One shard's folder as `vtb merge` reads it.
+struct Part {
+    dir: PathBuf,
+    manifest: serde_json::Value,
+    records: Vec<journal::Record>,
+}
+
+fn read_part(dir: &Path) -> Result<Part> {
+    if !dir.is_dir() {
+        bail!("{}: no such folder (did that shard run?)", dir.display());
+    }
+    let manifest_path = dir.join("manifest.json");
+    let outcomes_path = dir.join(OUTCOMES_FILE);
+    if !manifest_path.exists() || !outcomes_path.exists() {
+        let progress = journal::progress_dir(dir);
+        let hint = if progress.exists() {
+            "it was interrupted: run that shard again with --resume"
+        } else {
+            "it is not the output folder of a finished `vtb run --shard I/N`"
+        };
+        bail!("{}: no {OUTCOMES_FILE} and manifest.json: {hint}", dir.display());
+    }
+    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)
+        .with_context(|| format!("{} is not a vtb manifest", manifest_path.display()))?;
+    let text = std::fs::read_to_string(&outcomes_path)?;
+    let records = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            serde_json::from_str(l).with_context(|| format!("{}:{}: not a case record", outcomes_path.display(), i + 1))
+        })
+        .collect::<Result<Vec<journal::Record>>>()?;
+    Ok(Part { dir: dir.to_path_buf(), manifest, records })
+}
+
+/// Names of the cases at `indices`, at most 20 of them.
+fn name_cases(study: &Study, indices: &[usize]) -> String {
+    let mut names: Vec<String> =
+        indices.iter().take(20).map(|&i| study.cases.get(i).map_or(i.to_string(), |c| c.name.clone())).collect();
+    if indices.len() > 20 {
+        names.push(format!("and {} more", indices.len() - 20));
+    }
+    names.join(", ")
+}
+
 fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
-    let mut merged: Option<PeakTable> = None;
+    // A part that is missing or unfinished is named, and its cases are found missing below.
+    let mut parts = vec![];
+    let mut unusable = vec![];
     for d in dirs {
-        let t = parquet::read_parquet(&d.join("peaks.parquet"))?;
-        match merged.as_mut() {
-            None => merged = Some(t),
-            Some(m) => {
-                let names: Vec<&String> = m.columns.iter().map(|(n, _)| n).collect();
-                let theirs: Vec<&String> = t.columns.iter().map(|(n, _)| n).collect();
-                if names != theirs {
-                    bail!("{} has other columns than {}: not shards of one study", d.display(), dirs[0].display());
-                }
-                for ((_, a), (_, b)) in m.columns.iter_mut().zip(t.columns) {
-                    use crate::output::table::ColumnData::*;
-                    match (a, b) {
-                        (Index(a), Index(b)) => a.extend(b),
-                        (Number(a), Number(b)) => a.extend(b),
-                        (Text(a), Text(b)) => a.extend(b),
-                        _ => bail!("{}: a column changed type between shards", d.display()),
-                    }
-                }
-            }
+        match read_part(d) {
+            Ok(p) => parts.push(p),
+            Err(e) => unusable.push(format!("{e:#}")),
         }
     }
-    let mut table = merged.context("nothing to merge")?;
-    // Shards interleave case indices: put rows back in case order.
-    if let Some(crate::output::table::ColumnData::Index(idx)) = table.column("case_index") {
-        let mut order: Vec<usize> = (0..idx.len()).collect();
-        order.sort_by_key(|&i| idx[i]);
-        for (_, c) in table.columns.iter_mut() {
-            use crate::output::table::ColumnData::*;
-            *c = match c {
-                Index(v) => Index(order.iter().map(|&i| v[i]).collect()),
-                Number(v) => Number(order.iter().map(|&i| v[i]).collect()),
-                Text(v) => Text(order.iter().map(|&i| v[i].clone()).collect()),
+    if parts.is_empty() {
+        bail!("no part to merge:\n  {}", unusable.join("\n  "));
+    }
+    let text_of = |p: &Part, key: &str| p.manifest[key].as_str().unwrap_or("").to_string();
+    let first = &parts[0];
+    let fingerprint = text_of(first, "study_fingerprint");
+    for p in &parts[1..] {
+        if text_of(p, "study_fingerprint") != fingerprint {
+            bail!(
+                "{} (study {}, fingerprint {}) and {} (study {}, fingerprint {}) are not shards of one study",
+                first.dir.display(),
+                text_of(first, "study_file"),
+                fingerprint,
+                p.dir.display(),
+                text_of(p, "study_file"),
+                text_of(p, "study_fingerprint")
+            );
+        }
+    }
+    let study_file = text_of(first, "study_file");
+    let study = Study::from_text(Path::new(&study_file), &text_of(first, "study")).map_err(UsageError)?;
+    if fingerprint::study_fingerprint(&study) != fingerprint {
+        bail!(
+            "this vtb ({}) expands {study_file} into other cases than the vtb {} that ran the shards: merge with \
+             that version",
+            env!("CARGO_PKG_VERSION"),
+            text_of(first, "vtb_version")
+        );
+    }
+
+    // Every case exactly once.
+    let mut found: Vec<Vec<(usize, &journal::Record)>> = vec![vec![]; study.cases.len()];
+    for (k, p) in parts.iter().enumerate() {
+        for r in &p.records {
+            let Some(slot) = found.get_mut(r.case_index) else {
+                bail!(
+                    "{}: case index {} is beyond the study's {} cases",
+                    p.dir.display(),
+                    r.case_index,
+                    study.cases.len()
+                );
             };
+            slot.push((k, r));
         }
     }
+    let missing: Vec<usize> = (0..found.len()).filter(|&i| found[i].is_empty()).collect();
+    let doubled: Vec<usize> = (0..found.len()).filter(|&i| found[i].len() > 1).collect();
+    if !missing.is_empty() || !doubled.is_empty() {
+        let mut why = unusable.clone();
+        if !missing.is_empty() {
+            why.push(format!("{} cases are in no part: {}", missing.len(), name_cases(&study, &missing)));
+        }
+        for &i in doubled.iter().take(20) {
+            let where_: Vec<String> = found[i].iter().map(|(k, _)| parts[*k].dir.display().to_string()).collect();
+            why.push(format!("case {} is in {}", study.cases[i].name, where_.join(" and ")));
+        }
+        eprintln!("error: cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
+        return Ok(ExitCode::from(EXIT_FAILED));
+    }
+    let outcomes: Vec<runner::CaseOutcome> = study
+        .cases
+        .iter()
+        .zip(&found)
+        .map(|(c, f)| {
+            let r = f[0].1;
+            if r.fingerprint != fingerprint::case_fingerprint(c) {
+                bail!("{}: the record of case {} is of another model", parts[f[0].0].dir.display(), c.name);
+            }
+            Ok(r.outcome(c.index))
+        })
+        .collect::<Result<_>>()?;
+
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    parquet::write_tables(out, &table)?;
-    eprintln!("merged {} tables, {} rows -> {}", dirs.len(), table.n_rows(), out.display());
+    let number = |p: &Part, key: &str| p.manifest[key].as_f64().unwrap_or(0.0);
+    let run = RunFacts {
+        study_file: study_file.clone(),
+        started_unix_s: parts.iter().map(|p| number(p, "started_unix_s") as u64).min().unwrap_or(0),
+        wall_s: parts.iter().map(|p| number(p, "wall_time_s")).sum(),
+        threads: parts.iter().map(|p| number(p, "threads") as usize).sum(),
+        extra: serde_json::json!({
+            "merged_from": parts.iter().map(|p| serde_json::json!({
+                "dir": p.dir.display().to_string(),
+                "shard": p.manifest["shard"],
+                "cases": p.records.len(),
+            })).collect::<Vec<_>>(),
+        }),
+    };
+    for u in &unusable {
+        eprintln!("note: {u} (all its cases are in the other parts)");
+    }
+    eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
+    write_results(out, &study, &study.cases, &outcomes, &run)
+}
+
+fn slurm_command(job: &crate::slurm::ArrayJob, submit: bool, dry_run: bool) -> Result<ExitCode> {
+    use crate::slurm::parse_job_id;
+    let warnings = job.check().map_err(|e| {
+        UsageError(StudyError::Problems {
+            path: job.study.clone(),
+            problems: vec![crate::study::Problem { at: None, key: None, message: e }],
+        })
+    })?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let (array, merge) = (job.array_script(), job.merge_script());
+    let (array_path, merge_path) = (job.slurm_dir().join("array.sbatch"), job.slurm_dir().join("merge.sbatch"));
+    let submit_lines = format!(
+        "A=$(sbatch --parsable {})
+sbatch --parsable --dependency=afterany:${{A%%;*}} {}",
+        crate::slurm::shell_quote(&array_path.display().to_string()),
+        crate::slurm::shell_quote(&merge_path.display().to_string())
+    );
+    if dry_run {
+        println!(
+            "# {}
+{array}
+# {}
+{merge}
+# submit with:
+{submit_lines}",
+            array_path.display(),
+            merge_path.display()
+        );
+        return Ok(ExitCode::from(EXIT_OK));
+    }
+    // Slurm does not create the folders of --output: make them before anything is submitted.
+    std::fs::create_dir_all(job.log_dir()).with_context(|| format!("cannot create {}", job.log_dir().display()))?;
+    write_text(&array_path, &array)?;
+    write_text(&merge_path, &merge)?;
+    if !submit {
+        eprintln!("wrote {} and {}; submit with:", array_path.display(), merge_path.display());
+        println!("{submit_lines}");
+        return Ok(ExitCode::from(EXIT_OK));
+    }
+    let sbatch = |args: &[&str]| -> Result<String> {
+        let o = std::process::Command::new("sbatch").args(args).output().map_err(|e| {
+            anyhow::anyhow!("cannot run sbatch ({e}): is this a Slurm login node with SLURM_CONF set? (--dry-run prints the scripts)")
+        })?;
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        if !o.status.success() {
+            bail!("sbatch {} failed: {}{}", args.join(" "), String::from_utf8_lossy(&o.stderr).trim(), stdout.trim());
+        }
+        parse_job_id(&stdout).with_context(|| format!("sbatch printed no job id: {stdout:?}"))
+    };
+    let array_id = sbatch(&["--parsable", &array_path.display().to_string()])?;
+    let dependency = format!("--dependency=afterany:{array_id}");
+    let merge_id = match sbatch(&["--parsable", &dependency, &merge_path.display().to_string()]) {
+        Ok(id) => id,
+        Err(e) => {
+            eprintln!(
+                "the merge job was not submitted; the array job {array_id} runs. Submit the merge later with:
+                         sbatch {dependency} {}",
+                merge_path.display()
+            );
+            return Err(e);
+        }
+    };
+    println!("submitted: array {array_id} merge {merge_id}");
+    eprintln!(
+        "array job {array_id}: {} shards of {}; merge job {merge_id} runs after it ends (afterany) and writes {}. \
+         Watch with `squeue -j {array_id},{merge_id}`; logs in {}.",
+        job.shards,
+        job.name,
+        job.out.display(),
+        job.log_dir().display()
+    );
     Ok(ExitCode::from(EXIT_OK))
 }

@@ -59,9 +59,51 @@ pub enum Command {
         #[arg(long)]
         bounds: PathBuf,
     },
+    /// Write a Slurm job array that runs the study in shards, and a merge job that runs
+    /// after it; with --submit, submit both.
+    ///
+    /// Scripts go to OUT/slurm/ (logs to OUT/slurm/logs/), shard I to OUT/shard-I-of-N/,
+    /// the merged table to OUT/ [default OUT: results/<study name>/].
+    Slurm {
+        study: PathBuf,
+        /// Number of shards (array tasks); each runs many cases.
+        #[arg(long)]
+        shards: usize,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// At most K array tasks at once (--array=0-(N-1)%K).
+        #[arg(long, value_name = "K")]
+        max_parallel: Option<usize>,
+        /// Cores per array task; the shard runs on that many threads.
+        #[arg(long, default_value_t = 1)]
+        cpus_per_task: usize,
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit per task, in a form sbatch takes (e.g. 00:30:00).
+        #[arg(long)]
+        time: Option<String>,
+        /// Memory per task, as sbatch takes it (e.g. 2G).
+        #[arg(long)]
+        mem: Option<String>,
+        #[arg(long)]
+        account: Option<String>,
+        /// More sbatch options for both jobs, e.g. --sbatch=--qos=short (repeatable).
+        #[arg(long = "sbatch", value_name = "OPTION")]
+        sbatch_options: Vec<String>,
+        /// Submit the array and the merge job (needs sbatch on PATH).
+        #[arg(long)]
+        submit: bool,
+        /// Print the scripts; write and submit nothing.
+        #[arg(long, conflicts_with = "submit")]
+        dry_run: bool,
+    },
     /// Merge the shard tables of one study into one table.
+    ///
+    /// Checks that every part is of the same study and that every case is in exactly one
+    /// part, then writes peaks.parquet, peaks.csv, summary.md and manifest.json as a run
+    /// on one machine does (the same tables, byte for byte) and applies the bounds.
     Merge {
-        /// Folders holding peaks.parquet, one per shard.
+        /// The shards' output folders (of `vtb run --shard I/N`).
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
         #[arg(long)]

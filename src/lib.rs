@@ -30,6 +30,7 @@ pub mod fe;
 pub mod linalg;
 pub mod model;
 pub mod output;
+pub mod slurm;
 pub mod solve;
 pub mod study;
 pub mod vehicle;

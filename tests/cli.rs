@@ -142,27 +142,6 @@ fn one_and_two_threads_give_identical_csv() {
 }
 
 #[test]
-fn shards_merge_back_into_the_whole_table() {
-    let dir = scratch("shards");
-    let study = write_study(&dir, 10.0);
-    let whole = dir.join("whole");
-    assert_eq!(code(&vtb(&["run", study.to_str().unwrap(), "--out", whole.to_str().unwrap()])), 0);
-    let mut shard_dirs = vec![];
-    for i in 0..3 {
-        let d = dir.join(format!("shard{i}"));
-        let o = vtb(&["run", study.to_str().unwrap(), "--out", d.to_str().unwrap(), "--shard", &format!("{i}/3")]);
-        assert_eq!(code(&o), 0);
-        shard_dirs.push(d.to_str().unwrap().to_string());
-    }
-    let merged = dir.join("merged");
-    let mut args = vec!["merge"];
-    args.extend(shard_dirs.iter().map(String::as_str));
-    args.extend(["--out", merged.to_str().unwrap()]);
-    assert_eq!(code(&vtb(&args)), 0);
-    assert_eq!(std::fs::read(merged.join("peaks.csv")).unwrap(), std::fs::read(whole.join("peaks.csv")).unwrap());
-}
-
-#[test]
 fn a_failing_case_becomes_a_failed_row_and_exit_1() {
     // A void over the whole track leaves the rail without support: the static start
     // cannot be solved. The other case still runs and every file is written.

@@ -62,19 +62,7 @@ impl Journal {
 
     /// Appends the outcome of `case` as one line.
     pub fn record(&self, case: &StudyCase, outcome: &CaseOutcome) -> std::io::Result<()> {
-        let (peaks, error) = match &outcome.result {
-            Ok(p) => (Some(p.clone()), None),
-            Err(e) => (None, Some(e.clone())),
-        };
-        let record = Record {
-            case_index: case.index,
-            case: case.name.clone(),
-            fingerprint: case_fingerprint(case),
-            solve_s: outcome.solve_s,
-            peaks,
-            error,
-        };
-        let mut line = serde_json::to_vec(&record).map_err(std::io::Error::other)?;
+        let mut line = serde_json::to_vec(&Record::of(case, outcome)).map_err(std::io::Error::other)?;
         line.push(b'\n');
         let mut guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let (file, synced) = &mut *guard;
@@ -128,6 +116,22 @@ pub fn clear(out: &Path) -> std::io::Result<()> {
 }
 
 impl Record {
+    /// The record of `case`'s `outcome`.
+    pub fn of(case: &StudyCase, outcome: &CaseOutcome) -> Self {
+        let (peaks, error) = match &outcome.result {
+            Ok(p) => (Some(p.clone()), None),
+            Err(e) => (None, Some(e.clone())),
+        };
+        Self {
+            case_index: case.index,
+            case: case.name.clone(),
+            fingerprint: case_fingerprint(case),
+            solve_s: outcome.solve_s,
+            peaks,
+            error,
+        }
+    }
+
     /// The outcome this record stands for.
     pub fn outcome(&self, index: usize) -> CaseOutcome {
         let result = match (&self.peaks, &self.error) {

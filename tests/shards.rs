@@ -1,0 +1,149 @@
+//! Shards and the checked merge: a deterministic, balanced partition; the shard from a
+//! Slurm array's environment; a merge that equals the one-machine table byte for byte and
+//! refuses parts of other studies, missing cases and doubled ones by name.
+//!
+//! TEST GOAL: real `vtb` processes and files. Reference: the one-machine run of the study.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use vtb::study::Study;
+
+const STUDY: &str = r#"
+name = "shards"
+[base]
+preset = "paper"
+run.element_length_m = 0.5
+layout.left_embankment_m = 25.0
+layout.right_embankment_m = 25.0
+layout.spans = [{ length_m = 10.0 }]
+[[axis]]
+name = "speed_ms"
+values = [20, 22, 24, 26, 28, 30, 32]
+[[bound]]
+column = "bridge_disp_mm"
+max = 10.0
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vtb-shards-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn vtb(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).env_remove("SLURM_ARRAY_TASK_ID").output().unwrap()
+}
+
+fn run_shards(study: &Path, dir: &Path, n: usize) -> Vec<String> {
+    (0..n)
+        .map(|i| {
+            let d = dir.join(format!("shard-{i}-of-{n}"));
+            let o =
+                vtb(&["run", study.to_str().unwrap(), "--out", d.to_str().unwrap(), "--shard", &format!("{i}/{n}")]);
+            // 0, or 3 when a bound is exceeded: a shard's table is written either way.
+            assert!(matches!(o.status.code(), Some(0 | 3)), "{}", String::from_utf8_lossy(&o.stderr));
+            d.to_str().unwrap().to_string()
+        })
+        .collect()
+}
+
+fn merge(parts: &[String], out: &Path) -> Output {
+    let mut args = vec!["merge"];
+    args.extend(parts.iter().map(String::as_str));
+    args.extend(["--out", out.to_str().unwrap()]);
+    vtb(&args)
+}
+
+#[test]
+fn shards_partition_the_cases_evenly() {
+    let text = STUDY.replace("values = [20, 22, 24, 26, 28, 30, 32]", "range = { start = 20, stop = 42, step = 1 }");
+    let study = Study::from_text(Path::new("shards.toml"), &text).unwrap();
+    assert_eq!(study.cases.len(), 23);
+    for n in 1..=9 {
+        let mut seen = [0; 23];
+        let sizes: Vec<usize> = (0..n).map(|i| study.shard(i, n).len()).collect();
+        for i in 0..n {
+            for c in study.shard(i, n) {
+                seen[c.index] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&k| k == 1), "{n} shards: every case exactly once");
+        assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "{n} shards: {sizes:?}");
+    }
+}
+
+#[test]
+fn slurm_array_environment_selects_the_shard() {
+    let dir = scratch("env");
+    let study = dir.join("shards.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args(["run", study.to_str().unwrap(), "--dry-run"])
+        .env("SLURM_ARRAY_TASK_ID", "1")
+        .env("SLURM_ARRAY_TASK_COUNT", "3")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.starts_with("shards: 2 cases (shard 1/3)"), "{stdout}");
+    let indices: Vec<&str> = stdout.lines().skip(1).filter_map(|l| l.split_whitespace().next()).collect();
+    assert_eq!(indices, ["1", "4"]);
+}
+
+#[test]
+fn merged_shards_equal_the_one_machine_table() {
+    let dir = scratch("merge");
+    let study = dir.join("shards.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let whole = dir.join("whole");
+    assert_eq!(vtb(&["run", study.to_str().unwrap(), "--out", whole.to_str().unwrap()]).status.code(), Some(0));
+    let parts = run_shards(&study, &dir, 3);
+    let merged = dir.join("merged");
+    // Any order of the parts.
+    let o = merge(&[parts[2].clone(), parts[0].clone(), parts[1].clone()], &merged);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    for file in ["peaks.csv", "peaks.parquet"] {
+        assert_eq!(std::fs::read(merged.join(file)).unwrap(), std::fs::read(whole.join(file)).unwrap(), "{file}");
+    }
+    let summary = std::fs::read_to_string(merged.join("summary.md")).unwrap();
+    assert!(summary.contains("bridge_disp_mm"), "{summary}");
+
+    // The bounds of the study are applied to the merged table: exit 3 when one is exceeded.
+    let tight = dir.join("tight.toml");
+    std::fs::write(&tight, STUDY.replace("max = 10.0", "max = 0.001")).unwrap();
+    let tight_parts: Vec<String> = run_shards(&tight, &dir.join("tight"), 2);
+    let o = merge(&tight_parts, &dir.join("tight-merged"));
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
+    let dir = scratch("checks");
+    let study = dir.join("shards.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let parts = run_shards(&study, &dir, 3);
+
+    // Shard 1 never ran: its folder is named, and so are its cases (indices 1 and 4).
+    let missing = dir.join("shard-9-of-9");
+    let o = merge(&[parts[0].clone(), missing.to_str().unwrap().into(), parts[2].clone()], &dir.join("m1"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("shard-9-of-9: no such folder"), "{err}");
+    assert!(err.contains("2 cases are in no part: 1, 4"), "{err}");
+    assert!(!dir.join("m1/peaks.csv").exists(), "no table from an incomplete merge");
+
+    // A part given twice: its cases are doubled.
+    let o = merge(&[parts[0].clone(), parts[1].clone(), parts[2].clone(), parts[1].clone()], &dir.join("m2"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("case 1 is in") && err.contains("case 4 is in"), "{err}");
+
+    // A part of another study (one parameter changed) is refused.
+    let other = dir.join("other.toml");
+    std::fs::write(&other, STUDY.replace("length_m = 10.0", "length_m = 11.0")).unwrap();
+    let foreign = run_shards(&other, &dir.join("other"), 3);
+    let o = merge(&[parts[0].clone(), foreign[1].clone(), parts[2].clone()], &dir.join("m3"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_ne!(o.status.code(), Some(0));
+    assert!(err.contains("are not shards of one study"), "{err}");
+}
