@@ -26,7 +26,8 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Run { study, out, threads, shard, dry_run, quiet, resume } => {
             run_study(&study, RunArgs { out, threads, shard, dry_run, quiet, resume })
         }
-        Command::Simulate { study, case, out } => simulate_case(&study, &case, out),
+        Command::Simulate { study, cases, out } => simulate_cases(&study, &cases, out),
+        Command::Plot { table, x, y, by, out, bounds } => plot(&table, &x, &y, &by, out, bounds),
         Command::Check { table, bounds } => check(&table, &bounds),
         Command::Merge { dirs, out } => merge(&dirs, &out),
         Command::Slurm {
@@ -239,6 +240,7 @@ fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         started_unix_s: started.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
         wall_s,
         threads: n_threads,
+        charts: shard.is_none(),
         extra: serde_json::json!({
             "shard": shard.map(|(i, n)| format!("{i}/{n}")),
             "case_indices": cases.iter().map(|c| c.index).collect::<Vec<_>>(),
@@ -268,6 +270,8 @@ struct RunFacts {
     threads: usize,
     /// More manifest entries.
     extra: serde_json::Value,
+    /// Draw the peak charts (not for a shard: its table is a part).
+    charts: bool,
 }
 
 /// Writes peaks.parquet, peaks.csv, summary.md and manifest.json (each whole or not at
@@ -289,7 +293,20 @@ fn write_results(
         wall_s: run.wall_s,
         threads: run.threads,
     };
-    write_text(&out.join("summary.md"), &summary::summary_markdown(&head, &table, study.bounds(), &violations))?;
+    let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
+    if run.charts {
+        let charts = crate::output::charts::study_charts(&table, &study.columns, study.bounds());
+        if !charts.is_empty() {
+            let dir = out.join("plots");
+            std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            summary_text.push_str("\n## Charts\n\nPeaks against each swept parameter (PNG beside each SVG):\n\n");
+            for (stem, chart) in &charts {
+                crate::output::plot::write_chart(&dir.join(stem), chart)?;
+                summary_text.push_str(&format!("![{}](plots/{stem}.svg)\n", chart.title));
+            }
+        }
+    }
+    write_text(&out.join("summary.md"), &summary_text)?;
     let failed = table.failed_rows();
     let mut manifest = serde_json::json!({
         "study_file": run.study_file,
@@ -357,42 +374,72 @@ fn check(table_path: &Path, study_path: &Path) -> Result<ExitCode> {
     exit_for(&table, &failed, &violations)
 }
 
-fn simulate_case(path: &Path, which: &str, out: Option<PathBuf>) -> Result<ExitCode> {
+fn simulate_cases(path: &Path, which: &[String], out: Option<PathBuf>) -> Result<ExitCode> {
+    use crate::output::charts::{CaseHistory, history_charts, history_columns};
     let study = load(path)?;
-    let Some(c) = study.cases.iter().find(|c| c.name == which || c.index.to_string() == which) else {
-        let names: Vec<&str> = study.cases.iter().take(10).map(|c| c.name.as_str()).collect();
-        bail!("{}: no case `{which}` (cases are named like: {})", path.display(), names.join(", "));
-    };
-    let r = crate::simulate(&c.case, &crate::SimulationOptions { record_histories: true })?;
-    let h = r.histories.as_ref().context("histories were asked for")?;
+    let mut chosen = vec![];
+    for w in which {
+        let Some(c) = study.cases.iter().find(|c| &c.name == w || c.index.to_string() == *w) else {
+            let names: Vec<&str> = study.cases.iter().take(10).map(|c| c.name.as_str()).collect();
+            let hint = crate::study::source::did_you_mean(w, study.cases.iter().map(|c| c.name.as_str()));
+            bail!("{}: no case `{w}`{hint} (cases are named like: {})", path.display(), names.join(", "));
+        };
+        chosen.push(c);
+    }
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name).join("histories"));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut cols: Vec<(String, &[f64])> = vec![
-        ("time_s".into(), &h.time_s),
-        ("front_wheel_m".into(), &h.front_wheel_m),
-        ("rail_disp_m".into(), &h.rail_disp_m),
-        ("rail_acc_ms2".into(), &h.rail_acc_ms2),
-    ];
-    for (k, (d, a)) in h.car_body_disp_m.iter().zip(&h.car_body_acc_ms2).enumerate() {
-        cols.push((format!("car_body{k}_disp_m"), d));
-        cols.push((format!("car_body{k}_acc_ms2"), a));
+    let mut results = vec![];
+    for c in &chosen {
+        let r = crate::simulate(&c.case, &crate::SimulationOptions { record_histories: true })
+            .with_context(|| format!("case {}", c.name))?;
+        let h = r.histories.as_ref().context("histories were asked for")?;
+        let base = out.join(c.name.replace(['/', '\\'], "_"));
+        parquet::write_histories(&base, &history_columns(h))?;
+        eprintln!("case {}: {} steps -> {}.parquet, .csv", c.name, r.n_steps, base.display());
+        results.push((c.name.clone(), r));
     }
-    for (k, (d, a)) in h.bridge_disp_m.iter().zip(&h.bridge_acc_ms2).enumerate() {
-        cols.push((format!("bridge_p{k}_disp_m"), d));
-        cols.push((format!("bridge_p{k}_acc_ms2"), a));
+    let cases: Vec<CaseHistory> = results
+        .iter()
+        .filter_map(|(name, r)| {
+            Some(CaseHistory { label: name.clone(), histories: r.histories.as_ref()?, peaks: &r.peaks })
+        })
+        .collect();
+    let stem = if chosen.len() == 1 { chosen[0].name.replace(['/', '\\'], "_") + "_" } else { String::new() };
+    for (signal, chart) in history_charts(&cases) {
+        let [png, svg] = crate::output::plot::write_chart(&out.join(format!("{stem}{signal}")), &chart)?;
+        eprintln!("chart {} and {}", png.display(), svg.display());
     }
-    for (j, v) in h.contact_n.iter().enumerate() {
-        cols.push((format!("contact_wheel{j}_n"), v));
+    Ok(ExitCode::from(EXIT_OK))
+}
+
+fn plot(
+    table_path: &Path,
+    x: &str,
+    y: &str,
+    by: &[String],
+    out: Option<PathBuf>,
+    bounds: Option<PathBuf>,
+) -> Result<ExitCode> {
+    let table = parquet::read_parquet(table_path)?;
+    let dir = table_path.parent().unwrap_or(Path::new("."));
+    let study_bounds: Vec<crate::study::Bound> = match bounds {
+        Some(p) => load(&p)?.bounds().to_vec(),
+        None => std::fs::read_to_string(dir.join("manifest.json"))
+            .ok()
+            .and_then(|m| serde_json::from_str::<serde_json::Value>(&m).ok())
+            .and_then(|m| toml::from_str::<crate::study::StudyFile>(m["study"].as_str()?).ok())
+            .map(|f| f.bounds)
+            .unwrap_or_default(),
+    };
+    let by: Vec<&str> = by.iter().map(String::as_str).collect();
+    let chart = crate::output::charts::peak_chart(&table, x, y, &by, &study_bounds)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", table_path.display()))?;
+    let base = out.unwrap_or_else(|| dir.join("plots").join(format!("{y}_vs_{x}")));
+    if let Some(parent) = base.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).with_context(|| format!("cannot create {}", parent.display()))?;
     }
-    for (j, v) in h.wheel_load_n.iter().enumerate() {
-        cols.push((format!("wheel_load_wheel{j}_n"), v));
-    }
-    let file = out.join(format!("{}.csv", c.name.replace('/', "_")));
-    parquet::write_histories_csv(&file, &cols)?;
-    for w in &r.warnings {
-        eprintln!("warning: {w}");
-    }
-    eprintln!("case {}: {} steps -> {}", c.name, r.n_steps, file.display());
+    let [png, svg] = crate::output::plot::write_chart(&base, &chart)?;
+    eprintln!("{} lines -> {} and {}", chart.series.len(), png.display(), svg.display());
     Ok(ExitCode::from(EXIT_OK))
 }
 
@@ -530,6 +577,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
         started_unix_s: parts.iter().map(|p| number(p, "started_unix_s") as u64).min().unwrap_or(0),
         wall_s: parts.iter().map(|p| number(p, "wall_time_s")).sum(),
         threads: parts.iter().map(|p| number(p, "threads") as usize).sum(),
+        charts: true,
         extra: serde_json::json!({
             "merged_from": parts.iter().map(|p| serde_json::json!({
                 "dir": p.dir.display().to_string(),

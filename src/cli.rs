@@ -41,15 +41,38 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Time histories of one case of a study, as CSV.
+    /// Time histories of cases of a study: Parquet and CSV per case, and one chart per
+    /// signal (PNG and SVG) with the cases overlaid and each peak marked.
     Simulate {
         study: PathBuf,
-        /// The case's name (the `case` column) or index.
-        #[arg(long)]
-        case: String,
+        /// A case's name (the `case` column) or index; repeat (or separate by commas)
+        /// to overlay several, e.g. --case type1-smooth --case type2-dip.
+        #[arg(long = "case", required = true, value_delimiter = ',')]
+        cases: Vec<String>,
         /// Output folder [default: results/<study name>/histories/].
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// Chart a peak column against a parameter from a peaks table (PNG and SVG), one line
+    /// per group, the study's bounds on that column as horizontal lines.
+    Plot {
+        /// A peaks.parquet written by `vtb run` or `vtb merge`.
+        table: PathBuf,
+        /// The parameter column on the horizontal axis, e.g. speed_ms.
+        #[arg(long)]
+        x: String,
+        /// The peak column on the vertical axis, e.g. bridge_acc_ms2.
+        #[arg(long)]
+        y: String,
+        /// Columns whose values make the lines, e.g. irregularity (repeatable).
+        #[arg(long, value_delimiter = ',')]
+        by: Vec<String>,
+        /// Where to write <FILE>.png and <FILE>.svg [default: DIR/plots/<y>_vs_<x>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The study whose [[bound]]s to draw [default: the one in DIR/manifest.json].
+        #[arg(long)]
+        bounds: Option<PathBuf>,
     },
     /// Check the bounds of a study file on an existing peaks table (same exit codes as run).
     Check {

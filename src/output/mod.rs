@@ -3,11 +3,15 @@
 
 pub mod atomic;
 pub mod bounds;
+#[cfg(feature = "plots")]
+pub mod charts;
 pub mod columns;
 pub mod json_float;
 #[cfg(feature = "tables")]
 pub mod parquet;
 pub mod peaks;
+#[cfg(feature = "plots")]
+pub mod plot;
 pub mod summary;
 pub mod table;
 

@@ -59,11 +59,15 @@ pub fn read_parquet(path: &Path) -> anyhow::Result<PeakTable> {
     Ok(from_frame(&df)?)
 }
 
-/// Writes time histories (one column per signal) as CSV.
-pub fn write_histories_csv(path: &Path, columns: &[(String, &[f64])]) -> anyhow::Result<()> {
+/// Writes time histories (one column per signal) as `<base>.parquet` and `<base>.csv`.
+pub fn write_histories(base: &Path, columns: &[(String, &[f64])]) -> anyhow::Result<()> {
     let cols: Vec<Column> = columns.iter().map(|(n, v)| Column::new(n.as_str().into(), *v)).collect();
     let mut df = DataFrame::new_infer_height(cols)?;
-    write_atomically(path, |f| {
+    write_atomically(&base.with_extension("parquet"), |f| {
+        ParquetWriter::new(f).finish(&mut df)?;
+        Ok(())
+    })?;
+    write_atomically(&base.with_extension("csv"), |f| {
         CsvWriter::new(f).include_header(true).finish(&mut df)?;
         Ok(())
     })

@@ -1,0 +1,231 @@
+//! Time histories and charts: the histories `vtb simulate` writes hold the same extremes
+//! as the peaks table of the same case; every chart is a real PNG and SVG of the stated
+//! size that changes with the data; a long history is thinned for drawing without losing
+//! its peak; `vtb run` charts its swept axes and links them from summary.md.
+//!
+//! TEST GOAL: real processes and files, read back with polars and the `image` decoder.
+//! Reference: the peaks table of `vtb run` (itself verified in the analytical tests).
+
+use polars::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use vtb::output::plot::{self, Chart, HEIGHT_PX, PeakMark, Series, WIDTH_PX};
+
+const STUDY: &str = r#"
+name = "plots"
+[base]
+preset = "paper"
+run.element_length_m = 0.5
+layout.left_embankment_m = 25.0
+layout.right_embankment_m = 25.0
+layout.spans = [{ length_m = 10.0 }]
+[[axis]]
+name = "irregularity"
+values = ["smooth", "dip"]
+[[axis]]
+name = "speed_ms"
+values = [20, 25, 30]
+[[bound]]
+column = "bridge_acc_ms2"
+max = 3.5
+clause = "EN 1990 A2"
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vtb-plots-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn vtb(args: &[&str]) -> Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().unwrap();
+    assert!(matches!(o.status.code(), Some(0 | 3)), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+fn frame(path: &Path) -> DataFrame {
+    ParquetReader::new(std::fs::File::open(path).unwrap()).finish().unwrap()
+}
+
+fn column(df: &DataFrame, name: &str) -> Vec<f64> {
+    df.column(name).unwrap().f64().unwrap().iter().map(|v| v.unwrap_or(f64::NAN)).collect()
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn min(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+fn abs_max(v: &[f64]) -> f64 {
+    v.iter().map(|x| x.abs()).fold(0.0, f64::max)
+}
+
+/// Width and height of an SVG's root element.
+fn svg_size(text: &str) -> (u32, u32) {
+    let root = &text[text.find("<svg").expect("an <svg> root")..];
+    let attr = |name: &str| -> u32 {
+        let at = root.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        root[at..root[at..].find('"').unwrap() + at].parse().unwrap()
+    };
+    assert!(text.trim_end().ends_with("</svg>"), "a complete SVG");
+    (attr("width"), attr("height"))
+}
+
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png).expect("a PNG that decodes");
+    (img.width(), img.height())
+}
+
+#[test]
+fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
+    let dir = scratch("histories");
+    let study = dir.join("plots.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let run = dir.join("run");
+    vtb(&["run", study.to_str().unwrap(), "--out", run.to_str().unwrap()]);
+    let table = frame(&run.join("peaks.parquet"));
+    let hist = dir.join("hist");
+    // Cases 1 (smooth, 25 m/s) and 4 (dip, 25 m/s), overlaid.
+    vtb(&["simulate", study.to_str().unwrap(), "--case", "1", "--case", "4", "--out", hist.to_str().unwrap()]);
+
+    for (row, name) in [(1usize, "1"), (4, "4")] {
+        let h = frame(&hist.join(format!("{name}.parquet")));
+        let csv = std::fs::read_to_string(hist.join(format!("{name}.csv"))).unwrap();
+        assert_eq!(csv.lines().count(), h.height() + 1, "CSV and Parquet hold the same rows");
+        let peak = |c: &str| column(&table, c)[row];
+        let close = |what: &str, history: f64, table: f64| {
+            assert!((history - table).abs() <= 1e-12 * table.abs().max(1e-12), "{what}: {history} vs {table}");
+        };
+        close("rail disp", max(&column(&h, "rail_disp_m")) * 1e3, peak("rail_disp_mm"));
+        close("rail acc", abs_max(&column(&h, "rail_acc_ms2")), peak("rail_acc_ms2"));
+        close("bridge disp", max(&column(&h, "bridge_p0_disp_m")) * 1e3, peak("bridge_disp_mm"));
+        close("bridge acc", abs_max(&column(&h, "bridge_p0_acc_ms2")), peak("bridge_acc_ms2"));
+        close("car body disp", max(&column(&h, "car_body0_disp_m")) * 1e3, peak("car_body_disp_mm"));
+        close("car body acc", abs_max(&column(&h, "car_body0_acc_ms2")), peak("car_body_acc_ms2"));
+        close("front contact max", max(&column(&h, "contact_wheel0_n")) / 1e3, peak("contact_front_max_kn"));
+        close("front contact min", min(&column(&h, "contact_wheel0_n")) / 1e3, peak("contact_front_min_kn"));
+        close("rear contact max", max(&column(&h, "contact_wheel3_n")) / 1e3, peak("contact_rear_max_kn"));
+        close("rear contact min", min(&column(&h, "contact_wheel3_n")) / 1e3, peak("contact_rear_min_kn"));
+        let t = column(&h, "time_s");
+        assert!(t.windows(2).all(|w| w[1] > w[0]) && column(&h, "front_wheel_m").windows(2).all(|w| w[1] > w[0]));
+    }
+
+    // The paper's Figs. 5-12: eight signals, PNG and SVG, 1000 x 600.
+    for signal in [
+        "car_body_disp",
+        "car_body_acc",
+        "rail_disp",
+        "rail_acc",
+        "bridge_disp",
+        "bridge_acc",
+        "contact_front",
+        "contact_rear",
+    ] {
+        let png = std::fs::read(hist.join(format!("{signal}.png"))).unwrap();
+        assert_eq!(png_size(&png), (WIDTH_PX, HEIGHT_PX), "{signal}.png");
+        let svg = std::fs::read_to_string(hist.join(format!("{signal}.svg"))).unwrap();
+        assert_eq!(svg_size(&svg), (WIDTH_PX, HEIGHT_PX), "{signal}.svg");
+        let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+        assert!(svg.contains("time [s]") && texts.contains(&"1") && texts.contains(&"4"), "axis label and legend");
+    }
+    let contact = std::fs::read_to_string(hist.join("contact_front.svg")).unwrap();
+    let front_max = column(&table, "contact_front_max_kn")[4];
+    assert!(contact.contains(&format!("{front_max:.3} kN")), "the dip case's peak is marked: {front_max:.3}");
+
+    // Other data, other chart: the smooth case alone draws a different contact chart.
+    let alone = dir.join("alone");
+    vtb(&["simulate", study.to_str().unwrap(), "--case", "1", "--out", alone.to_str().unwrap()]);
+    assert_ne!(
+        std::fs::read(alone.join("1_contact_front.png")).unwrap(),
+        std::fs::read(hist.join("contact_front.png")).unwrap()
+    );
+}
+
+#[test]
+fn run_charts_its_swept_axis_and_plot_draws_bounds() {
+    let dir = scratch("run");
+    let study = dir.join("plots.toml");
+    std::fs::write(&study, STUDY).unwrap();
+    let out = dir.join("out");
+    vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(summary.contains("## Charts"), "{summary}");
+    let linked: Vec<&str> = summary
+        .lines()
+        .filter_map(|l| l.strip_prefix("!["))
+        .filter_map(|l| l.split("](").nth(1)?.strip_suffix(')'))
+        .collect();
+    assert!(linked.contains(&"plots/bridge_acc_ms2_vs_speed_ms.svg"), "{linked:?}");
+    for rel in &linked {
+        let svg = std::fs::read_to_string(out.join(rel)).unwrap();
+        assert_eq!(svg_size(&svg), (WIDTH_PX, HEIGHT_PX), "{rel}");
+        assert!(out.join(rel).with_extension("png").exists(), "{rel} has its PNG");
+    }
+    let bridge = std::fs::read_to_string(out.join("plots/bridge_acc_ms2_vs_speed_ms.svg")).unwrap();
+    assert!(bridge.contains("irregularity = smooth") && bridge.contains("irregularity = dip"), "one line per group");
+    assert!(bridge.contains("max (EN 1990 A2) = 3.500"), "the bound is drawn");
+
+    // vtb plot: the same chart from the table, bounds from the manifest.
+    let base = dir.join("resonance");
+    let o = vtb(&[
+        "plot",
+        out.join("peaks.parquet").to_str().unwrap(),
+        "--x",
+        "speed_ms",
+        "--y",
+        "bridge_acc_ms2",
+        "--by",
+        "irregularity",
+        "--out",
+        base.to_str().unwrap(),
+    ]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 lines"));
+    assert_eq!(std::fs::read_to_string(base.with_extension("svg")).unwrap(), bridge);
+    assert_eq!(png_size(&std::fs::read(base.with_extension("png")).unwrap()), (WIDTH_PX, HEIGHT_PX));
+}
+
+#[test]
+fn a_long_history_is_thinned_for_drawing_and_keeps_its_peak() {
+    // 400,001 samples (a fine time step) with a one-sample spike.
+    let n = 400_001;
+    let x: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
+    let mut y: Vec<f64> = x.iter().map(|t| (25.0 * t).sin()).collect();
+    y[271_828] = 9.25;
+    let chart = Chart {
+        title: "long".into(),
+        x_label: "time [s]".into(),
+        y_label: "y".into(),
+        series: vec![Series { label: "fine".into(), x: x.clone(), y: y.clone() }],
+        levels: vec![],
+        peak: PeakMark::Max,
+        y_unit: "mm".into(),
+        x_unit: "s".into(),
+        markers: false,
+    };
+    let svg = plot::svg(&chart).unwrap();
+    assert!(svg.contains("9.250 mm at 2.718 s"), "the spike is marked");
+    // The data line is the polyline with the most points (the others are axes and ticks).
+    let line_points = |p: &str| -> Vec<f64> {
+        p.split("points=\"")
+            .nth(1)
+            .and_then(|r| r.split('"').next())
+            .map(|r| r.split_whitespace().map(|xy| xy.split(',').nth(1).unwrap().parse().unwrap()).collect())
+            .unwrap_or_default()
+    };
+    let ys = svg.split("<polyline").skip(1).map(line_points).max_by_key(|v| v.len()).unwrap();
+    assert!(ys.len() <= plot::MAX_POINTS + 2, "{} points drawn", ys.len());
+    // The spike reaches the top of the plotted data: its pixel row is the smallest y.
+    let top = ys.iter().copied().fold(f64::INFINITY, f64::min);
+    let (dx, dy) = plot::decimate(&x, &y, plot::MAX_POINTS);
+    assert_eq!(max(&dy), 9.25);
+    assert_eq!(dx.len(), ys.len());
+    assert_eq!(ys.iter().position(|&v| v == top), dy.iter().position(|&v| v == 9.25));
+    // Other data, other picture.
+    let mut other = chart.clone();
+    other.series[0].y[271_828] = 8.0;
+    assert_ne!(plot::png(&other).unwrap(), plot::png(&chart).unwrap());
+}
