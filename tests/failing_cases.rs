@@ -4,26 +4,26 @@
 //! TEST GOAL: the runner catches a real panic and a real solver error amid good cases.
 //! Reference: the good cases run on their own.
 
+mod common;
+
 use std::path::Path;
 use vtb::output::table::PeakTable;
 use vtb::study::Study;
 use vtb::study::runner::{RunOptions, run_cases, run_cases_with};
 
-const STUDY: &str = r#"
-[base]
-preset = "paper"
-run.element_length_m = 0.5
-layout.left_embankment_m = 25.0
-layout.right_embankment_m = 25.0
-layout.spans = [{ length_m = 10.0 }]
+const REST: &str = r#"
 [[axis]]
 name = "speed_ms"
 values = [20, 25, 30, 35]
 "#;
 
+fn study_text() -> String {
+    common::small_study("failing", REST)
+}
+
 #[test]
 fn a_panic_and_an_error_are_failed_rows_and_the_rest_is_untouched() {
-    let study = Study::from_text(Path::new("failing.toml"), STUDY).unwrap();
+    let study = Study::from_text(Path::new("failing.toml"), &study_text()).unwrap();
     let options = RunOptions { threads: 2, ..Default::default() };
     let report = run_cases_with(&study.cases, options, |c| match c.index {
         1 => panic!("forced panic in case 1"),

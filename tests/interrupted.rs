@@ -4,19 +4,14 @@
 //! TEST GOAL: real `vtb` processes on a 48-case study. Reference: the uninterrupted run of
 //! the same study (itself run on 1 and on 2 threads, and twice, with identical bytes).
 
+mod common;
+
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
 
-const STUDY: &str = r#"
-name = "interrupt"
-[base]
-preset = "paper"
-run.element_length_m = 0.5
-layout.left_embankment_m = 25.0
-layout.right_embankment_m = 25.0
-layout.spans = [{ length_m = 10.0 }]
+const REST: &str = r#"
 [[axis]]
 name = "irregularity"
 values = ["smooth", "dip", "void"]
@@ -25,18 +20,19 @@ name = "speed_ms"
 range = { start = 20, stop = 35, step = 1 }
 "#;
 
+fn study_text() -> String {
+    common::small_study("interrupt", REST)
+}
+
 const N_CASES: usize = 48;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtb-int-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("int", name)
 }
 
 fn study(dir: &Path) -> PathBuf {
     let p = dir.join("interrupt.toml");
-    std::fs::write(&p, STUDY).unwrap();
+    std::fs::write(&p, study_text()).unwrap();
     p
 }
 
@@ -147,7 +143,7 @@ fn a_changed_case_is_not_taken_from_an_old_record() {
     let mut child = spawn(&study_path, &out);
     interrupt_after(&mut child, &out, 3, "-KILL");
     child.wait().unwrap();
-    std::fs::write(&study_path, STUDY.replace("length_m = 10.0", "length_m = 12.0")).unwrap();
+    std::fs::write(&study_path, study_text().replace("length_m = 10.0", "length_m = 12.0")).unwrap();
     let o = run(&study_path, &out, &["--resume"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{err}");

@@ -6,19 +6,14 @@
 //! TEST GOAL: real processes and files, read back with polars and the `image` decoder.
 //! Reference: the peaks table of `vtb run` (itself verified in the analytical tests).
 
+mod common;
+
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use vtb::output::plot::{self, Chart, HEIGHT_PX, PeakMark, Series, WIDTH_PX};
 
-const STUDY: &str = r#"
-name = "plots"
-[base]
-preset = "paper"
-run.element_length_m = 0.5
-layout.left_embankment_m = 25.0
-layout.right_embankment_m = 25.0
-layout.spans = [{ length_m = 10.0 }]
+const REST: &str = r#"
 [[axis]]
 name = "irregularity"
 values = ["smooth", "dip"]
@@ -31,11 +26,12 @@ max = 3.5
 clause = "EN 1990 A2"
 "#;
 
+fn study_text() -> String {
+    common::small_study("plots", REST)
+}
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtb-plots-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("plots", name)
 }
 
 fn vtb(args: &[&str]) -> Output {
@@ -84,7 +80,7 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
     let dir = scratch("histories");
     let study = dir.join("plots.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, study_text()).unwrap();
     let run = dir.join("run");
     vtb(&["run", study.to_str().unwrap(), "--out", run.to_str().unwrap()]);
     let table = frame(&run.join("peaks.parquet"));
@@ -149,7 +145,7 @@ fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
 fn run_charts_its_swept_axis_and_plot_draws_bounds() {
     let dir = scratch("run");
     let study = dir.join("plots.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, study_text()).unwrap();
     let out = dir.join("out");
     vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();

@@ -4,18 +4,13 @@
 //!
 //! TEST GOAL: real `vtb` processes and files. Reference: the one-machine run of the study.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use vtb::study::Study;
 
-const STUDY: &str = r#"
-name = "shards"
-[base]
-preset = "paper"
-run.element_length_m = 0.5
-layout.left_embankment_m = 25.0
-layout.right_embankment_m = 25.0
-layout.spans = [{ length_m = 10.0 }]
+const REST: &str = r#"
 [[axis]]
 name = "speed_ms"
 values = [20, 22, 24, 26, 28, 30, 32]
@@ -24,11 +19,12 @@ column = "bridge_disp_mm"
 max = 10.0
 "#;
 
+fn study_text() -> String {
+    common::small_study("shards", REST)
+}
+
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtb-shards-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("shards", name)
 }
 
 fn vtb(args: &[&str]) -> Output {
@@ -57,7 +53,8 @@ fn merge(parts: &[String], out: &Path) -> Output {
 
 #[test]
 fn shards_partition_the_cases_evenly() {
-    let text = STUDY.replace("values = [20, 22, 24, 26, 28, 30, 32]", "range = { start = 20, stop = 42, step = 1 }");
+    let text =
+        study_text().replace("values = [20, 22, 24, 26, 28, 30, 32]", "range = { start = 20, stop = 42, step = 1 }");
     let study = Study::from_text(Path::new("shards.toml"), &text).unwrap();
     assert_eq!(study.cases.len(), 23);
     for n in 1..=9 {
@@ -77,7 +74,7 @@ fn shards_partition_the_cases_evenly() {
 fn slurm_array_environment_selects_the_shard() {
     let dir = scratch("env");
     let study = dir.join("shards.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, study_text()).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
         .args(["run", study.to_str().unwrap(), "--dry-run"])
         .env("SLURM_ARRAY_TASK_ID", "1")
@@ -94,7 +91,7 @@ fn slurm_array_environment_selects_the_shard() {
 fn merged_shards_equal_the_one_machine_table() {
     let dir = scratch("merge");
     let study = dir.join("shards.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, study_text()).unwrap();
     let whole = dir.join("whole");
     assert_eq!(vtb(&["run", study.to_str().unwrap(), "--out", whole.to_str().unwrap()]).status.code(), Some(0));
     let parts = run_shards(&study, &dir, 3);
@@ -110,7 +107,7 @@ fn merged_shards_equal_the_one_machine_table() {
 
     // The bounds of the study are applied to the merged table: exit 3 when one is exceeded.
     let tight = dir.join("tight.toml");
-    std::fs::write(&tight, STUDY.replace("max = 10.0", "max = 0.001")).unwrap();
+    std::fs::write(&tight, study_text().replace("max = 10.0", "max = 0.001")).unwrap();
     let tight_parts: Vec<String> = run_shards(&tight, &dir.join("tight"), 2);
     let o = merge(&tight_parts, &dir.join("tight-merged"));
     assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
@@ -120,7 +117,7 @@ fn merged_shards_equal_the_one_machine_table() {
 fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     let dir = scratch("checks");
     let study = dir.join("shards.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, study_text()).unwrap();
     let parts = run_shards(&study, &dir, 3);
 
     // Shard 1 never ran: its folder is named, and so are its cases (indices 1 and 4).
@@ -140,7 +137,7 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
 
     // A part of another study (one parameter changed) is refused.
     let other = dir.join("other.toml");
-    std::fs::write(&other, STUDY.replace("length_m = 10.0", "length_m = 11.0")).unwrap();
+    std::fs::write(&other, study_text().replace("length_m = 10.0", "length_m = 11.0")).unwrap();
     let foreign = run_shards(&other, &dir.join("other"), 3);
     let o = merge(&[parts[0].clone(), foreign[1].clone(), parts[2].clone()], &dir.join("m3"));
     let err = String::from_utf8_lossy(&o.stderr);

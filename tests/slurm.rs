@@ -8,18 +8,13 @@
 //! single-node Slurm on loopback (`ci/slurm/start-slurm.sh`) and runs
 //! `cargo test --release --test slurm -- --ignored` with SLURM_CONF set.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-const STUDY: &str = r#"
-name = "slurm-check"
-[base]
-preset = "paper"
-run.element_length_m = 0.5
-layout.left_embankment_m = 25.0
-layout.right_embankment_m = 25.0
-layout.spans = [{ length_m = 10.0 }]
+const REST: &str = r#"
 [[axis]]
 name = "irregularity"
 values = ["smooth", "dip"]
@@ -57,7 +52,7 @@ fn slurm_array_of_four_shards_and_merge_equals_one_machine() {
     assert!(std::env::var_os("SLURM_CONF").is_some(), "SLURM_CONF is not set: source /tmp/slurm-local/env.sh");
     let dir = scratch("array");
     let study = dir.join("slurm-check.toml");
-    std::fs::write(&study, STUDY).unwrap();
+    std::fs::write(&study, common::small_study("slurm-check", REST)).unwrap();
     let single = dir.join("single");
     let o = vtb(&["run", study.to_str().unwrap(), "--out", single.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));

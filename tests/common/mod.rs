@@ -55,3 +55,27 @@ pub fn assert_close(what: &str, got: f64, want: f64, rel_tol: f64) {
     let rel = (got - want).abs() / want.abs();
     assert!(rel <= rel_tol, "{what}: got {got:.6e}, reference {want:.6e}, relative error {rel:.3e} > {rel_tol:.1e}");
 }
+
+/// The `[base]` of the short studies the process tests run: the paper's vehicle and
+/// track on 60 m (25 m embankments, a 10 m span), 0.5 m elements, so a case takes
+/// milliseconds.
+pub const SMALL_BASE: &str = "[base]
+preset = \"paper\"
+run.element_length_m = 0.5
+layout.left_embankment_m = 25.0
+layout.right_embankment_m = 25.0
+layout.spans = [{ length_m = 10.0 }]
+";
+
+/// A study named `name` on [`SMALL_BASE`], with `rest` (axes, cases, bounds) after it.
+pub fn small_study(name: &str, rest: &str) -> String {
+    format!("name = \"{name}\"\n{SMALL_BASE}{rest}")
+}
+
+/// A fresh, empty scratch folder for one test.
+pub fn scratch(prefix: &str, name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("vtb-{prefix}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
