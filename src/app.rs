@@ -30,20 +30,7 @@ pub fn run(command: Command) -> Result<ExitCode> {
         Command::Plot { table, x, y, by, out, bounds } => plot(&table, &x, &y, &by, out, bounds),
         Command::Check { table, bounds } => check(&table, &bounds),
         Command::Merge { dirs, out } => merge(&dirs, &out),
-        Command::Slurm {
-            study,
-            shards,
-            out,
-            max_parallel,
-            cpus_per_task,
-            partition,
-            time,
-            mem,
-            account,
-            sbatch_options,
-            submit,
-            dry_run,
-        } => {
+        Command::Slurm { study, out, resources, submit, dry_run } => {
             let study_file = study;
             let study = load(&study_file)?;
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
@@ -54,14 +41,7 @@ pub fn run(command: Command) -> Result<ExitCode> {
                     .with_context(|| format!("cannot resolve {}", study_file.display()))?,
                 out: std::path::absolute(&out).with_context(|| format!("cannot resolve {}", out.display()))?,
                 cases: study.cases.len(),
-                shards,
-                max_parallel,
-                cpus_per_task,
-                partition,
-                time,
-                mem,
-                account,
-                extra: sbatch_options,
+                resources,
             };
             slurm_command(&job, submit, dry_run)
         }
@@ -151,6 +131,7 @@ fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         }
     });
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let _lock = lock_folder(&out)?;
     // The folder never shows an older run's table as if it were this run's.
     for name in OUTPUT_FILES {
         match std::fs::remove_file(out.join(name)) {
@@ -329,6 +310,29 @@ fn write_results(
     write_text(&out.join("manifest.json"), &serde_json::to_string_pretty(&manifest)?)?;
     eprintln!("{} rows, {} failed, {} bound violations", table.n_rows(), failed.len(), violations.len());
     exit_for(&table, &failed, &violations)
+}
+
+/// Holds an exclusive lock on `dir` (flock on the folder itself, released when the
+/// process ends however it ends), so two runs never write into one output folder.
+fn lock_folder(dir: &Path) -> Result<std::fs::File> {
+    let handle = std::fs::File::open(dir).with_context(|| format!("cannot open {}", dir.display()))?;
+    match handle.try_lock() {
+        Ok(()) => Ok(handle),
+        Err(std::fs::TryLockError::WouldBlock) => Err(UsageError(StudyError::Problems {
+            path: dir.to_path_buf(),
+            problems: vec![crate::study::Problem {
+                at: None,
+                key: None,
+                message: "another vtb run is writing into this folder: wait for it to end, or give another --out"
+                    .into(),
+            }],
+        })
+        .into()),
+        Err(std::fs::TryLockError::Error(e)) => {
+            eprintln!("warning: cannot lock {} ({e}); make sure no other run writes there", dir.display());
+            Ok(handle)
+        }
+    }
 }
 
 /// `out` as the user must give it again, or `None` when it is the default folder.
@@ -571,6 +575,7 @@ fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
         .collect::<Result<_>>()?;
 
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let _lock = lock_folder(out)?;
     let number = |p: &Part, key: &str| p.manifest[key].as_f64().unwrap_or(0.0);
     let run = RunFacts {
         study_file: study_file.clone(),
@@ -661,7 +666,7 @@ sbatch --parsable --dependency=afterany:${{A%%;*}} {}",
     eprintln!(
         "array job {array_id}: {} shards of {}; merge job {merge_id} runs after it ends (afterany) and writes {}. \
          Watch with `squeue -j {array_id},{merge_id}`; logs in {}.",
-        job.shards,
+        job.resources.shards,
         job.name,
         job.out.display(),
         job.log_dir().display()

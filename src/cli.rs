@@ -88,31 +88,13 @@ pub enum Command {
     /// Scripts go to OUT/slurm/ (logs to OUT/slurm/logs/), shard I to OUT/shard-I-of-N/,
     /// the merged table to OUT/ [default OUT: results/<study name>/].
     Slurm {
+        /// The study file (TOML).
         study: PathBuf,
-        /// Number of shards (array tasks); each runs many cases.
-        #[arg(long)]
-        shards: usize,
+        /// The output folder [default: results/<study name>/].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// At most K array tasks at once (--array=0-(N-1)%K).
-        #[arg(long, value_name = "K")]
-        max_parallel: Option<usize>,
-        /// Cores per array task; the shard runs on that many threads.
-        #[arg(long, default_value_t = 1)]
-        cpus_per_task: usize,
-        #[arg(long)]
-        partition: Option<String>,
-        /// Time limit per task, in a form sbatch takes (e.g. 00:30:00).
-        #[arg(long)]
-        time: Option<String>,
-        /// Memory per task, as sbatch takes it (e.g. 2G).
-        #[arg(long)]
-        mem: Option<String>,
-        #[arg(long)]
-        account: Option<String>,
-        /// More sbatch options for both jobs, e.g. --sbatch=--qos=short (repeatable).
-        #[arg(long = "sbatch", value_name = "OPTION")]
-        sbatch_options: Vec<String>,
+        #[command(flatten)]
+        resources: crate::slurm::Resources,
         /// Submit the array and the merge job (needs sbatch on PATH).
         #[arg(long)]
         submit: bool,

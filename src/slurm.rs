@@ -13,6 +13,37 @@ use std::path::{Path, PathBuf};
 /// Slurm's default `MaxArraySize` (indices 0..=1000); many sites keep it.
 pub const DEFAULT_MAX_ARRAY_SIZE: usize = 1001;
 
+/// How the study is cut and what each array task asks of the cluster (the options of
+/// `vtb slurm`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct Resources {
+    /// Number of shards (array tasks); each runs many cases.
+    #[arg(long)]
+    pub shards: usize,
+    /// At most K array tasks at once (--array=0-(N-1)%K).
+    #[arg(long, value_name = "K")]
+    pub max_parallel: Option<usize>,
+    /// Cores per array task; the shard runs on that many threads.
+    #[arg(long, default_value_t = 1)]
+    pub cpus_per_task: usize,
+    /// The partition (queue) to run in [default: the cluster's default].
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit per task, in a form sbatch takes (e.g. 00:30:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Memory per task, as sbatch takes it (e.g. 2G).
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// The account to charge.
+    #[arg(long)]
+    pub account: Option<String>,
+    /// More sbatch options for both jobs, given as written, e.g. --sbatch=--qos=short
+    /// (repeatable).
+    #[arg(long = "sbatch", value_name = "OPTION")]
+    pub extra: Vec<String>,
+}
+
 /// What the scripts need to know.
 #[derive(Debug, Clone)]
 pub struct ArrayJob {
@@ -23,16 +54,7 @@ pub struct ArrayJob {
     pub study: PathBuf,
     pub out: PathBuf,
     pub cases: usize,
-    pub shards: usize,
-    /// At most this many array tasks at once (`%K`).
-    pub max_parallel: Option<usize>,
-    pub cpus_per_task: usize,
-    pub partition: Option<String>,
-    pub time: Option<String>,
-    pub mem: Option<String>,
-    pub account: Option<String>,
-    /// More `#SBATCH` options, given as written (e.g. `--qos=short`).
-    pub extra: Vec<String>,
+    pub resources: Resources,
 }
 
 /// Quotes `s` for a POSIX shell.
@@ -51,34 +73,34 @@ fn quoted(p: &Path) -> String {
 impl ArrayJob {
     /// Refuses shard counts Slurm or the study cannot take; returns warnings.
     pub fn check(&self) -> Result<Vec<String>, String> {
-        if self.shards == 0 {
+        if self.resources.shards == 0 {
             return Err("--shards must be at least 1".into());
         }
-        if self.shards > self.cases {
+        if self.resources.shards > self.cases {
             return Err(format!(
                 "--shards {} is more than the study's {} cases: every shard needs a case",
-                self.shards, self.cases
+                self.resources.shards, self.cases
             ));
         }
-        if self.cpus_per_task == 0 {
+        if self.resources.cpus_per_task == 0 {
             return Err("--cpus-per-task must be at least 1".into());
         }
-        if self.max_parallel == Some(0) {
+        if self.resources.max_parallel == Some(0) {
             return Err("--max-parallel must be at least 1".into());
         }
         let mut warnings = vec![];
-        if self.shards > DEFAULT_MAX_ARRAY_SIZE {
+        if self.resources.shards > DEFAULT_MAX_ARRAY_SIZE {
             warnings.push(format!(
                 "{} shards exceed Slurm's default MaxArraySize of {DEFAULT_MAX_ARRAY_SIZE}: check `scontrol show \
                  config | grep MaxArraySize` (fewer shards with more cases each are as fast)",
-                self.shards
+                self.resources.shards
             ));
         }
         Ok(warnings)
     }
 
     pub fn shard_dir(&self, i: usize) -> PathBuf {
-        self.out.join(format!("shard-{i}-of-{}", self.shards))
+        self.out.join(format!("shard-{i}-of-{}", self.resources.shards))
     }
 
     /// Where the scripts and the logs go.
@@ -91,27 +113,31 @@ impl ArrayJob {
     }
 
     fn common_options(&self, lines: &mut Vec<String>) {
-        for (flag, value) in
-            [("partition", &self.partition), ("time", &self.time), ("mem", &self.mem), ("account", &self.account)]
+        let r = &self.resources;
+        for (flag, value) in [("partition", &r.partition), ("time", &r.time), ("mem", &r.mem), ("account", &r.account)]
         {
             if let Some(v) = value {
                 lines.push(format!("#SBATCH --{flag}={v}"));
             }
         }
-        lines.extend(self.extra.iter().map(|e| format!("#SBATCH {e}")));
+        lines.extend(r.extra.iter().map(|e| format!("#SBATCH {e}")));
     }
 
     /// The array job: one task per shard.
     pub fn array_script(&self) -> String {
-        let n = self.shards;
+        let n = self.resources.shards;
         let per_shard = self.cases.div_ceil(n);
         let mut lines = vec![
             "#!/bin/bash".to_string(),
             format!("# vtb study `{}`: {} cases in {n} shards of at most {per_shard}.", self.name, self.cases),
             "# Written by `vtb slurm`; each task runs one shard and can be rerun on its own.".to_string(),
             format!("#SBATCH --job-name={}", shell_quote(&format!("vtb-{}", self.name))),
-            format!("#SBATCH --array=0-{}{}", n - 1, self.max_parallel.map_or(String::new(), |k| format!("%{k}"))),
-            format!("#SBATCH --cpus-per-task={}", self.cpus_per_task),
+            format!(
+                "#SBATCH --array=0-{}{}",
+                n - 1,
+                self.resources.max_parallel.map_or(String::new(), |k| format!("%{k}"))
+            ),
+            format!("#SBATCH --cpus-per-task={}", self.resources.cpus_per_task),
             format!("#SBATCH --output={}", quoted(&self.log_dir().join("%A_%a.out"))),
         ];
         self.common_options(&mut lines);
@@ -140,7 +166,7 @@ impl ArrayJob {
             format!(
                 "# vtb study `{}`: merges the {} shard tables into {}.",
                 self.name,
-                self.shards,
+                self.resources.shards,
                 self.out.display()
             ),
             "# Submit with --dependency=afterany:<array job id>; it names any case a shard did not deliver."
@@ -151,7 +177,7 @@ impl ArrayJob {
         ];
         self.common_options(&mut lines);
         lines.push("set -uo pipefail".into());
-        let dirs: Vec<String> = (0..self.shards).map(|i| quoted(&self.shard_dir(i))).collect();
+        let dirs: Vec<String> = (0..self.resources.shards).map(|i| quoted(&self.shard_dir(i))).collect();
         lines.push(format!(
             "exec {} merge \\\n  {} \\\n  --out {}",
             quoted(&self.vtb),
@@ -179,14 +205,16 @@ mod tests {
             study: "/home/a/study's.toml".into(),
             out: "/scratch/out".into(),
             cases: 324,
-            shards: 8,
-            max_parallel: Some(4),
-            cpus_per_task: 2,
-            partition: Some("short".into()),
-            time: Some("00:30:00".into()),
-            mem: None,
-            account: None,
-            extra: vec!["--qos=low".into()],
+            resources: Resources {
+                shards: 8,
+                max_parallel: Some(4),
+                cpus_per_task: 2,
+                partition: Some("short".into()),
+                time: Some("00:30:00".into()),
+                mem: None,
+                account: None,
+                extra: vec!["--qos=low".into()],
+            },
         }
     }
 
@@ -217,12 +245,12 @@ mod tests {
     #[test]
     fn shard_counts_are_checked() {
         let mut j = job();
-        j.shards = 325;
+        j.resources.shards = 325;
         assert!(j.check().unwrap_err().contains("more than the study's 324 cases"));
-        j.shards = 0;
+        j.resources.shards = 0;
         assert!(j.check().is_err());
         j.cases = 5000;
-        j.shards = 2000;
+        j.resources.shards = 2000;
         assert!(j.check().unwrap()[0].contains("MaxArraySize"));
     }
 

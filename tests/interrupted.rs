@@ -152,3 +152,23 @@ fn a_changed_case_is_not_taken_from_an_old_record() {
     assert_eq!(run(&study_path, &fresh, &[]).status.code(), Some(0));
     assert_eq!(tables(&out), tables(&fresh));
 }
+
+#[test]
+fn a_second_run_into_a_busy_folder_is_refused() {
+    let dir = scratch("busy");
+    let study_path = study(&dir);
+    let out = dir.join("out");
+    let mut first = spawn(&study_path, &out);
+    let t0 = Instant::now();
+    while recorded(&out) < 1 {
+        assert!(t0.elapsed() < Duration::from_secs(120) && first.try_wait().unwrap().is_none());
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let o = run(&study_path, &out, &["--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("another vtb run is writing into this folder"), "{err}");
+    let status = first.wait().unwrap();
+    assert_eq!(status.code(), Some(0), "the first run was not disturbed");
+    assert!(out.join("peaks.csv").exists());
+}
