@@ -225,3 +225,37 @@ fn a_long_history_is_thinned_for_drawing_and_keeps_its_peak() {
     other.series[0].y[271_828] = 8.0;
     assert_ne!(plot::png(&other).unwrap(), plot::png(&chart).unwrap());
 }
+
+#[test]
+fn many_combinations_are_split_into_charts_per_value() {
+    // 3 speeds x 2 dip depths x 6 dip lengths: 12 lines would repeat colours, so one
+    // chart per depth (6 lines each); the constant `irregularity` is in no legend.
+    let dir = scratch("facets");
+    let study = dir.join("facets.toml");
+    let rest = r#"
+[[axis]]
+name = "irregularity"
+values = ["dip"]
+[[axis]]
+name = "dip_depth_mm"
+values = [0.5, 1]
+[[axis]]
+name = "dip_length_m"
+values = [0.5, 1, 1.5, 2, 2.5, 3]
+[[axis]]
+name = "speed_ms"
+values = [20, 25, 30]
+"#;
+    std::fs::write(&study, common::small_study("facets", rest)).unwrap();
+    let out = dir.join("out");
+    vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    for depth in ["0.5", "1"] {
+        let rel = format!("plots/bridge_acc_ms2_vs_speed_ms_dip_depth_mm_{depth}.svg");
+        assert!(summary.contains(&rel), "{rel} linked");
+        let svg = std::fs::read_to_string(out.join(&rel)).unwrap();
+        assert!(svg.contains(&format!("dip_depth_mm = {depth}")), "the title names the part");
+        assert!(svg.contains("dip_length_m = 2.5") && !svg.contains("irregularity ="), "legend of {rel}");
+        assert!(common::with_suffix_exists(&out.join(&rel)), "{rel} has its PNG");
+    }
+}

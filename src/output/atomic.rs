@@ -33,3 +33,12 @@ pub fn write_text(path: &Path, text: &str) -> anyhow::Result<()> {
         Ok(())
     })
 }
+
+/// `base` with `.ext` appended (unlike `Path::with_extension`, a dot already in the name,
+/// as in `..._dip_depth_mm_0.5`, is kept).
+pub fn with_suffix(base: &Path, ext: &str) -> std::path::PathBuf {
+    let mut name = base.as_os_str().to_owned();
+    name.push(".");
+    name.push(ext);
+    name.into()
+}

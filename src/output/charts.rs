@@ -264,13 +264,26 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
 pub const CHARTED_PEAKS: [&str; 6] =
     ["bridge_disp_mm", "bridge_acc_ms2", "car_body_acc_ms2", "rail_acc_ms2", "contact_front_max_kn", "unloading_ratio"];
 
-/// Most lines on one chart of `vtb run`; a swept axis with more combinations of the
-/// other parameters gets no chart (plot it with `vtb plot --by`).
-pub const MAX_LINES: usize = 16;
+/// Most lines on one chart of `vtb run`: one per colour of the palette.
+pub const MAX_LINES: usize = 10;
+
+/// Distinct values of `column`, in order of appearance.
+fn distinct(values: &[String]) -> Vec<&String> {
+    let mut seen: Vec<&String> = vec![];
+    for v in values {
+        if !seen.contains(&v) {
+            seen.push(v);
+        }
+    }
+    seen
+}
 
 /// The charts `vtb run` draws: for each numeric parameter column with at least three
 /// values, each peak of [`CHARTED_PEAKS`] and each bounded column against it, one line
-/// per combination of the other parameter columns.
+/// per combination of the other (non-constant) parameter columns. With more than
+/// [`MAX_LINES`] combinations the chart is split by the parameter with the fewest values
+/// (one chart per value, named `..._<parameter>_<value>`); if a part still has too many
+/// lines, that axis gets no chart (`vtb plot --by` draws any choice).
 pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) -> Vec<(String, Chart)> {
     let mut ys: Vec<&str> = CHARTED_PEAKS.to_vec();
     for b in bounds {
@@ -281,24 +294,61 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
     let mut charts = vec![];
     for x in parameters {
         let Ok(xs) = numbers(table, x) else { continue };
-        let mut distinct: Vec<f64> = xs.iter().flatten().copied().collect();
-        distinct.sort_by(f64::total_cmp);
-        distinct.dedup();
-        if distinct.len() < 3 {
+        let mut values: Vec<f64> = xs.iter().flatten().copied().collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        if values.len() < 3 {
             continue;
         }
-        let by: Vec<&str> = parameters.iter().filter(|p| *p != x).map(String::as_str).collect();
-        let Ok(groups) = by.iter().map(|b| labels(table, b)).collect::<Result<Vec<_>, _>>() else { continue };
-        let mut combos: Vec<Vec<&String>> =
-            (0..table.n_rows()).map(|r| groups.iter().map(|g| &g[r]).collect()).collect();
-        combos.sort();
-        combos.dedup();
-        if combos.len() > MAX_LINES {
+        // The other parameters that vary, with their values per row.
+        let mut others: Vec<(&str, Vec<String>)> = vec![];
+        for p in parameters.iter().filter(|p| *p != x) {
+            if let Ok(l) = labels(table, p)
+                && distinct(&l).len() > 1
+            {
+                others.push((p.as_str(), l));
+            }
+        }
+        let combos = |rows: &[usize], cols: &[&(&str, Vec<String>)]| -> usize {
+            let keys: Vec<Vec<&String>> = rows.iter().map(|&r| cols.iter().map(|(_, l)| &l[r]).collect()).collect();
+            let mut keys = keys;
+            keys.sort();
+            keys.dedup();
+            keys.len()
+        };
+        let all_rows: Vec<usize> = (0..table.n_rows()).collect();
+        let all_cols: Vec<&(&str, Vec<String>)> = others.iter().collect();
+        if combos(&all_rows, &all_cols) <= MAX_LINES {
+            let by: Vec<&str> = others.iter().map(|(n, _)| *n).collect();
+            for y in &ys {
+                if let Ok(chart) = peak_chart(table, x, y, &by, bounds) {
+                    charts.push((format!("{y}_vs_{x}"), chart));
+                }
+            }
             continue;
         }
-        for y in &ys {
-            if let Ok(chart) = peak_chart(table, x, y, &by, bounds) {
-                charts.push((format!("{y}_vs_{x}"), chart));
+        // Facets: one chart per value of the parameter with the fewest values.
+        let Some(k) = (0..others.len()).min_by_key(|&k| distinct(&others[k].1).len()) else { continue };
+        let (facet, facet_values) = (others[k].0, &others[k].1);
+        let rest: Vec<&(&str, Vec<String>)> =
+            others.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, o)| o).collect();
+        let fits = distinct(facet_values).iter().all(|v| {
+            let rows: Vec<usize> = all_rows.iter().copied().filter(|&r| &facet_values[r] == *v).collect();
+            combos(&rows, &rest) <= MAX_LINES
+        });
+        if !fits {
+            continue;
+        }
+        let by: Vec<&str> = rest.iter().map(|(n, _)| *n).collect();
+        for v in distinct(facet_values) {
+            let part = table.rows_where(|r| &facet_values[r] == v);
+            for y in &ys {
+                if let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) {
+                    chart.title = format!("{y} against {x}, {facet} = {v}");
+                    let tag: String =
+                        v.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '_' }).collect();
+                    charts.push((format!("{y}_vs_{x}_{facet}_{tag}"), chart));
+                }
             }
         }
     }

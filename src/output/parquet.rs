@@ -1,7 +1,7 @@
 //! [`PeakTable`] to and from Parquet and CSV, through polars. Nothing else in vtb
 //! touches polars.
 
-use super::atomic::write_atomically;
+use super::atomic::{with_suffix, write_atomically};
 use super::table::{ColumnData, PeakTable};
 use polars::prelude::*;
 use std::path::Path;
@@ -63,11 +63,11 @@ pub fn read_parquet(path: &Path) -> anyhow::Result<PeakTable> {
 pub fn write_histories(base: &Path, columns: &[(String, &[f64])]) -> anyhow::Result<()> {
     let cols: Vec<Column> = columns.iter().map(|(n, v)| Column::new(n.as_str().into(), *v)).collect();
     let mut df = DataFrame::new_infer_height(cols)?;
-    write_atomically(&base.with_extension("parquet"), |f| {
+    write_atomically(&with_suffix(base, "parquet"), |f| {
         ParquetWriter::new(f).finish(&mut df)?;
         Ok(())
     })?;
-    write_atomically(&base.with_extension("csv"), |f| {
+    write_atomically(&with_suffix(base, "csv"), |f| {
         CsvWriter::new(f).include_header(true).finish(&mut df)?;
         Ok(())
     })

@@ -6,7 +6,7 @@
 //! [`MAX_POINTS`] is decimated for drawing by keeping each bucket's smallest and largest
 //! value ([`decimate`]), so no peak is lost. Files are written whole or not at all.
 
-use super::atomic::write_atomically;
+use super::atomic::{with_suffix, write_atomically};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::io::Write;
@@ -137,6 +137,18 @@ fn short(v: f64) -> String {
 
 type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
 
+/// Width of the legend panel right of the plot (px): enough for the longest entry.
+fn legend_width_px(chart: &Chart) -> u32 {
+    let longest = chart
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .chain(chart.levels.iter().map(|l| l.label.chars().count() + 10))
+        .max()
+        .unwrap_or(0);
+    (longest as u32 * 8 + 60).clamp(150, 440)
+}
+
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> DrawResult<DB::ErrorType> {
     root.fill(&WHITE)?;
     let finite = |s: &Series| -> Vec<(f64, f64)> {
@@ -150,12 +162,12 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
         y_lo = y_lo.min(l.y);
         y_hi = y_hi.max(l.y);
     }
-    let (x_range, mut y_range) = (padded(x_lo, x_hi), padded(y_lo, y_hi));
-    // Headroom for the legend box in the upper right, a line per entry.
-    let entries = chart.series.len() + chart.levels.len();
-    y_range.1 += (y_range.1 - y_range.0) * (0.065 * entries as f64).min(0.6);
-    let mut ctx = ChartBuilder::on(root)
-        .caption(&chart.title, ("sans-serif", 22))
+    let (x_range, y_range) = (padded(x_lo, x_hi), padded(y_lo, y_hi));
+    // Title across the top, the plot on the left, the legend in its own panel on the
+    // right, so no entry ever covers data.
+    let body = root.margin(10, 0, 0, 0).titled(&chart.title, ("sans-serif", 22))?;
+    let (plot_area, legend_area) = body.split_horizontally(WIDTH_PX - legend_width_px(chart));
+    let mut ctx = ChartBuilder::on(&plot_area)
         .margin(12)
         .x_label_area_size(48)
         .y_label_area_size(80)
@@ -167,21 +179,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    let level_style = ShapeStyle::from(&RGBColor(200, 0, 0)).stroke_width(2);
     for level in &chart.levels {
-        let style = ShapeStyle::from(&RGBColor(200, 0, 0)).stroke_width(2);
-        ctx.draw_series(DashedLineSeries::new([(x_range.0, level.y), (x_range.1, level.y)], 10, 6, style))?
-            .label(format!("{} = {}", level.label, short(level.y)))
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+        ctx.draw_series(DashedLineSeries::new([(x_range.0, level.y), (x_range.1, level.y)], 10, 6, level_style))?;
     }
     // The first series is drawn last, on top: it is usually the reference (smooth track).
-    for (i, (series, pts)) in chart.series.iter().zip(&points).enumerate().rev() {
+    for (i, pts) in points.iter().enumerate().rev() {
         let c = colour(i);
         let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
         let ys: Vec<f64> = pts.iter().map(|p| p.1).collect();
         let (dx, dy) = decimate(&xs, &ys, MAX_POINTS);
-        ctx.draw_series(LineSeries::new(dx.iter().copied().zip(dy.iter().copied()), c.stroke_width(2)))?
-            .label(series.label.as_str())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], c.stroke_width(2)));
+        ctx.draw_series(LineSeries::new(dx.iter().copied().zip(dy.iter().copied()), c.stroke_width(2)))?;
         if chart.markers {
             ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
         }
@@ -197,17 +205,28 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
             }
         }
         for (x, y) in marks {
-            ctx.draw_series([Circle::new((x, y), 5, c.filled())])?;
-            let text = format!(" {} {} at {} {}", short(y), chart.y_unit, short(x), chart.x_unit);
-            ctx.draw_series([Text::new(text, (x, y), ("sans-serif", 14).into_font())])?;
+            // Labels of different series are staggered by a row, so equal peaks stay legible.
+            let text = format!("{} {} at {} {}", short(y), chart.y_unit, short(x), chart.x_unit);
+            let label = EmptyElement::at((x, y))
+                + Circle::new((0, 0), 5, c.filled())
+                + Text::new(text, (10, -7 + 17 * i as i32), ("sans-serif", 14).into_font().color(&c));
+            ctx.draw_series([label])?;
         }
     }
-    ctx.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(("sans-serif", 14))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()?;
+    // The legend: one row per series, then one per level.
+    let font = ("sans-serif", 14).into_font();
+    let row = |k: usize| 30 + 24 * k as i32;
+    for (k, s) in chart.series.iter().enumerate() {
+        let c = colour(k);
+        legend_area.draw(&PathElement::new([(8, row(k)), (36, row(k))], c.stroke_width(3)))?;
+        legend_area.draw(&Text::new(s.label.as_str(), (44, row(k) - 8), font.clone()))?;
+    }
+    for (j, l) in chart.levels.iter().enumerate() {
+        let y = row(chart.series.len() + j);
+        legend_area.draw(&PathElement::new([(8, y), (20, y)], level_style))?;
+        legend_area.draw(&PathElement::new([(26, y), (36, y)], level_style))?;
+        legend_area.draw(&Text::new(format!("{} = {}", l.label, short(l.y)), (44, y - 8), font.clone()))?;
+    }
     root.present()?;
     Ok(())
 }
@@ -241,7 +260,7 @@ pub fn png(chart: &Chart) -> anyhow::Result<Vec<u8>> {
 
 /// Writes `<base>.png` and `<base>.svg`; returns their paths.
 pub fn write_chart(base: &Path, chart: &Chart) -> anyhow::Result<[PathBuf; 2]> {
-    let (png_path, svg_path) = (base.with_extension("png"), base.with_extension("svg"));
+    let (png_path, svg_path) = (with_suffix(base, "png"), with_suffix(base, "svg"));
     let (png_bytes, svg_text) = (png(chart)?, svg(chart)?);
     write_atomically(&png_path, |w| Ok(w.write_all(&png_bytes)?))?;
     write_atomically(&svg_path, |w| Ok(w.write_all(svg_text.as_bytes())?))?;

@@ -165,6 +165,24 @@ impl PeakTable {
         )
     }
 
+    /// The rows for which `keep(row)` holds, as a table of their own.
+    pub fn rows_where(&self, keep: impl Fn(usize) -> bool) -> Self {
+        let rows: Vec<usize> = (0..self.n_rows()).filter(|&r| keep(r)).collect();
+        let columns = self
+            .columns
+            .iter()
+            .map(|(name, data)| {
+                let picked = match data {
+                    ColumnData::Index(v) => ColumnData::Index(rows.iter().map(|&r| v[r]).collect()),
+                    ColumnData::Number(v) => ColumnData::Number(rows.iter().map(|&r| v[r]).collect()),
+                    ColumnData::Text(v) => ColumnData::Text(rows.iter().map(|&r| v[r].clone()).collect()),
+                };
+                (name.clone(), picked)
+            })
+            .collect();
+        Self { columns }
+    }
+
     /// Rows whose status is not ok.
     pub fn failed_rows(&self) -> Vec<usize> {
         self.texts("status")

@@ -79,3 +79,9 @@ pub fn scratch(prefix: &str, name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Whether the PNG beside an SVG chart exists (`a_0.5.svg` -> `a_0.5.png`).
+pub fn with_suffix_exists(svg: &std::path::Path) -> bool {
+    let s = svg.to_string_lossy();
+    std::path::Path::new(&format!("{}.png", s.strip_suffix(".svg").unwrap_or(&s))).exists()
+}
