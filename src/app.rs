@@ -132,7 +132,19 @@ fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     });
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let _lock = lock_folder(&out)?;
-    // The folder never shows an older run's table as if it were this run's.
+    // The folder never shows an older run's table as if it were this run's, nor the
+    // temporary files of a run killed while writing.
+    if let Ok(entries) = std::fs::read_dir(&out) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.')
+                && name.ends_with(".tmp")
+                && OUTPUT_FILES.iter().any(|f| name.starts_with(&format!(".{f}.")))
+            {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
     for name in OUTPUT_FILES {
         match std::fs::remove_file(out.join(name)) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
