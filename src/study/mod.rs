@@ -3,22 +3,28 @@
 //! Expansion order (fixed by `tests/study_grid.rs`): explicit cases outermost, in file
 //! order; then the axes in file order, the last axis varying fastest, as nested loops.
 
+mod base;
 mod error;
 pub mod file;
 pub mod fingerprint;
 pub mod journal;
 pub mod params;
+mod report;
 pub mod runner;
 pub mod source;
+mod values;
 
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};
 
 use crate::model::{Case, preset};
+use base::base_case;
+use report::{Report, check_structure};
 use serde_json::Value;
 use source::{Position, SourceMap, Step, did_you_mean};
 use std::path::{Path, PathBuf};
+use values::{axis_value, axis_values, check_bound, check_param};
 
 /// Largest grid accepted; a larger one is almost surely a mistyped range.
 pub const MAX_CASES: usize = 100_000;
@@ -80,83 +86,6 @@ impl Study {
 
     pub fn bounds(&self) -> &[Bound] {
         &self.file.bounds
-    }
-}
-
-/// The problems found so far, located through the source map.
-struct Report<'m, 'a> {
-    map: &'m SourceMap<'a>,
-    problems: Vec<Problem>,
-}
-
-impl Report<'_, '_> {
-    /// A problem with the key at `path`.
-    fn key(&mut self, path: &[Step], key: &str, message: impl Into<String>) {
-        let at = self.map.key_position(path);
-        self.problems.push(Problem { at, key: Some(key.to_string()), message: message.into() });
-    }
-
-    /// A problem with the value at `path`.
-    fn value(&mut self, path: &[Step], key: &str, message: impl Into<String>) {
-        let at = self.map.value_position(path);
-        self.problems.push(Problem { at, key: Some(key.to_string()), message: message.into() });
-    }
-
-    /// The problems in the order of the file (unlocated ones last), each once.
-    fn finish(mut self) -> Vec<Problem> {
-        self.problems.sort_by_key(|p| p.at.map_or((usize::MAX, usize::MAX), |a| (a.line, a.column)));
-        self.problems.dedup();
-        self.problems
-    }
-}
-
-const TOP_KEYS: [&str; 6] = ["name", "description", "base", "case", "axis", "bound"];
-const AXIS_KEYS: [&str; 3] = ["name", "values", "range"];
-const RANGE_KEYS: [&str; 3] = ["start", "stop", "step"];
-const BOUND_KEYS: [&str; 4] = ["column", "max", "min", "clause"];
-
-/// Unknown keys in the fixed parts of the format, with the nearest known key.
-fn check_structure(report: &mut Report) {
-    use toml::de::DeValue;
-    let root = report.map.root();
-    let mut found = vec![];
-    for (k, _) in root.iter() {
-        if !TOP_KEYS.contains(&k.get_ref().as_ref()) {
-            found.push((vec![Step::Key(k.get_ref())], k.get_ref().to_string(), &TOP_KEYS[..], "a study"));
-        }
-    }
-    for (section, keys, what) in [("axis", &AXIS_KEYS[..], "an [[axis]]"), ("bound", &BOUND_KEYS[..], "a [[bound]]")] {
-        let Some(DeValue::Array(items)) = root.get(section).map(|v| v.get_ref()) else { continue };
-        for (i, item) in items.iter().enumerate() {
-            let DeValue::Table(t) = item.get_ref() else { continue };
-            for (k, v) in t.iter() {
-                let key = k.get_ref();
-                if !keys.contains(&key.as_ref()) {
-                    found.push((vec![Step::Key(section), Step::Index(i), Step::Key(key)], key.to_string(), keys, what));
-                }
-                if section == "axis"
-                    && key == "range"
-                    && let DeValue::Table(r) = v.get_ref()
-                {
-                    for (rk, _) in r.iter() {
-                        let rkey = rk.get_ref();
-                        if !RANGE_KEYS.contains(&rkey.as_ref()) {
-                            found.push((
-                                vec![Step::Key(section), Step::Index(i), Step::Key("range"), Step::Key(rkey)],
-                                rkey.to_string(),
-                                &RANGE_KEYS[..],
-                                "a range",
-                            ));
-                        }
-                    }
-                }
-            }
-        }
-    }
-    let found: Vec<_> = found.into_iter().map(|(p, k, keys, what)| (p, k, keys.to_vec(), what)).collect();
-    for (path, key, keys, what) in &found {
-        let hint = did_you_mean(key, keys.iter().copied());
-        report.key(path, key, format!("{what} has no key `{key}`{hint} (keys: {})", keys.join(", ")));
     }
 }
 
@@ -412,248 +341,4 @@ fn locate_parameter(map: &SourceMap, key: &str, file: &StudyFile) -> Option<Posi
         steps.push(p.parse().map_or(Step::Key(p), Step::Index));
     }
     (1..=steps.len()).rev().find_map(|n| map.key_span(&steps[..n]).filter(|_| n > 1).map(|s| map.position(s.start)))
-}
-
-/// Checks a value for a study key: its type and, for a model path, that the path exists
-/// in the base case and takes this value.
-fn check_param(key: &str, value: &AxisValue, base_tree: Option<&Value>) -> Result<(), String> {
-    let param = Param::parse(key);
-    params::check_value(&param, value)?;
-    if let (Param::Path(p), AxisValue::Number(x), Some(tree)) = (&param, value, base_tree) {
-        params::set_path(&mut tree.clone(), p, *x).map_err(|m| {
-            if p.contains('.') {
-                m
-            } else {
-                let known: Vec<&str> =
-                    params::NAMED.iter().copied().chain(tree.as_object().into_iter().flat_map(|o| o.keys().map(String::as_str))).collect();
-                format!("unknown study parameter `{p}`{} (named parameters: {}; or a model path such as vehicle.car_body_mass_kg)", did_you_mean(p, known.iter().copied()), params::NAMED.join(", "))
-            }
-        })?;
-    }
-    Ok(())
-}
-
-/// A bound's problem: the field to point at and what is wrong.
-fn check_bound(b: &Bound) -> Result<(), (&'static str, String)> {
-    if crate::output::columns::peak_column(&b.column).is_none() {
-        let names: Vec<&str> = crate::output::columns::PEAK_COLUMNS.iter().map(|c| c.name).collect();
-        let hint = did_you_mean(&b.column, names.iter().copied());
-        return Err((
-            "column",
-            format!("unknown peak column `{}`{hint}; bounds apply to: {}", b.column, names.join(", ")),
-        ));
-    }
-    match (b.min, b.max) {
-        (None, None) => Err(("column", "a bound needs `max`, `min` or both".into())),
-        (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => Err((
-            if hi.is_some_and(|v| !v.is_finite()) { "max" } else { "min" },
-            "bounds must be finite numbers".into(),
-        )),
-        (Some(lo), Some(hi)) if lo > hi => Err(("min", format!("min = {lo} is above max = {hi}"))),
-        _ => Ok(()),
-    }
-}
-
-fn axis_value(v: &toml::Value) -> Result<AxisValue, String> {
-    match v {
-        toml::Value::Integer(i) => Ok(AxisValue::Number(*i as f64)),
-        toml::Value::Float(f) => Ok(AxisValue::Number(*f)),
-        toml::Value::String(s) => Ok(AxisValue::Text(s.clone())),
-        other => Err(format!("a number or a word expected, got `{other}`")),
-    }
-}
-
-fn axis_values(axis: &file::AxisDef) -> Result<Vec<AxisValue>, String> {
-    let values = match (&axis.values, &axis.range) {
-        (Some(_), Some(_)) => return Err("give `values` or `range`, not both".into()),
-        (None, None) => return Err("an axis needs `values` or `range`".into()),
-        (Some(list), None) => list.iter().map(axis_value).collect::<Result<Vec<_>, _>>()?,
-        (None, Some(r)) => {
-            if !(r.start.is_finite() && r.stop.is_finite() && r.step.is_finite()) {
-                return Err("range start, stop and step must be finite".into());
-            }
-            if r.step == 0.0 || (r.stop - r.start) * r.step < 0.0 {
-                return Err(format!(
-                    "range step {} does not lead from {} to {}: it must be nonzero and of the sign of stop - start",
-                    r.step, r.start, r.stop
-                ));
-            }
-            let n = ((r.stop - r.start) / r.step + 1e-9).floor();
-            if n >= MAX_CASES as f64 {
-                return Err(format!("range gives {n} values, more than the {MAX_CASES} allowed"));
-            }
-            // By index, never by accumulation, rounded to the decimals the file wrote, so
-            // 0.1 + 6 x 0.1 is 0.7 and not 0.7000000000000001.
-            let decimals = decimals(r.start).max(decimals(r.step)).min(15);
-            let scale = 10f64.powi(decimals as i32);
-            (0..=n as usize)
-                .map(|i| AxisValue::Number(((r.start + i as f64 * r.step) * scale).round() / scale))
-                .collect()
-        }
-    };
-    if values.is_empty() {
-        return Err("an axis needs at least one value".into());
-    }
-    let mut seen: Vec<String> = values.iter().map(|v| v.to_string()).collect();
-    seen.sort();
-    if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
-        return Err(format!("value {} is given twice", w[0]));
-    }
-    Ok(values)
-}
-
-/// Digits after the decimal point in the shortest form of `x`.
-fn decimals(x: f64) -> usize {
-    let s = format!("{x}");
-    s.split_once('.').map_or(0, |(_, frac)| frac.len())
-}
-
-/// The base case: the preset with the overrides of `[base]` merged in. Every unknown
-/// or mistyped key is reported; `None` if there was one.
-fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case> {
-    let at_preset = [Step::Key("base"), Step::Key("preset")];
-    let case = match base.get("preset") {
-        None => preset::paper_case(preset::PaperType::Smooth),
-        Some(toml::Value::String(s)) if s == "paper" => preset::paper_case(preset::PaperType::Smooth),
-        Some(toml::Value::String(s)) => {
-            let hint = did_you_mean(s, ["paper"]);
-            report.value(&at_preset, "preset", format!("unknown preset `{s}`{hint}; built in: paper"));
-            return None;
-        }
-        Some(_) => {
-            report.value(&at_preset, "preset", "the preset is named by a word, e.g. \"paper\"");
-            return None;
-        }
-    };
-    let mut tree = serde_json::to_value(&case).ok()?;
-    let mut overrides = base.clone();
-    overrides.remove("preset");
-    let overrides = serde_json::to_value(&overrides).ok()?;
-    let before = report.problems.len();
-    merge(&mut tree, &overrides, &mut vec![], report);
-    if report.problems.len() > before {
-        return None;
-    }
-    match serde_json::from_value(tree) {
-        Ok(case) => Some(case),
-        Err(e) => {
-            let msg = e.to_string();
-            let key = msg.split('`').nth(1).unwrap_or("base").to_string();
-            report.key(&[Step::Key("base")], &key, format!("in [base]: {msg}"));
-            None
-        }
-    }
-}
-
-/// One step of a path in the model tree.
-#[derive(Debug, Clone)]
-enum Seg {
-    Key(String),
-    Index(usize),
-}
-
-fn steps(path: &[Seg]) -> Vec<Step<'_>> {
-    std::iter::once(Step::Key("base"))
-        .chain(path.iter().map(|s| match s {
-            Seg::Key(k) => Step::Key(k),
-            Seg::Index(i) => Step::Index(*i),
-        }))
-        .collect()
-}
-
-fn dotted(path: &[Seg]) -> String {
-    let parts: Vec<String> = path
-        .iter()
-        .map(|s| match s {
-            Seg::Key(k) => k.clone(),
-            Seg::Index(i) => i.to_string(),
-        })
-        .collect();
-    parts.join(".")
-}
-
-fn kind(v: &Value) -> &'static str {
-    match v {
-        Value::Null => "nothing",
-        Value::Bool(_) => "true or false",
-        Value::Number(_) => "a number",
-        Value::String(_) => "a word",
-        Value::Array(_) => "a list",
-        Value::Object(_) => "a table",
-    }
-}
-
-/// Merges `over` into `into`: tables field by field, lists of tables element by element
-/// (each element starting from the preset's first), a table with index keys into the
-/// elements it names, anything else replaced. A key the
-/// model does not have, or a value of the wrong kind, is reported at its place.
-fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Report) {
-    match (into, over) {
-        (Value::Object(a), Value::Object(b)) => {
-            for (k, v) in b {
-                path.push(Seg::Key(k.clone()));
-                match a.get_mut(k) {
-                    Some(slot) => merge(slot, v, path, report),
-                    None => {
-                        let known: Vec<&str> = a.keys().map(String::as_str).collect();
-                        let hint = did_you_mean(k, known.iter().copied());
-                        let at = dotted(path);
-                        report.key(
-                            &steps(path),
-                            &at,
-                            format!("unknown parameter `{k}`{hint} (known here: {})", known.join(", ")),
-                        );
-                    }
-                }
-                path.pop();
-            }
-        }
-        // `layout.spans.0.damping_ratio = 0.01`: list elements by index, as on an axis.
-        (Value::Array(a), Value::Object(b)) if b.keys().all(|k| k.parse::<usize>().is_ok()) => {
-            for (k, v) in b {
-                path.push(Seg::Key(k.clone()));
-                match k.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
-                    Some(slot) => merge(slot, v, path, report),
-                    None => {
-                        let (at, len) = (dotted(path), a.len());
-                        report.key(&steps(path), &at, format!("the list has {len} elements: index it with 0..{len}"));
-                    }
-                }
-                path.pop();
-            }
-        }
-        (Value::Array(a), Value::Array(b)) => {
-            let template = a.first().filter(|t| t.is_object()).cloned();
-            let mut merged = Vec::with_capacity(b.len());
-            for (i, item) in b.iter().enumerate() {
-                path.push(Seg::Index(i));
-                match (&template, item) {
-                    (Some(t), Value::Object(_)) => {
-                        let mut slot = t.clone();
-                        merge(&mut slot, item, path, report);
-                        merged.push(slot);
-                    }
-                    _ => merged.push(item.clone()),
-                }
-                path.pop();
-            }
-            *a = merged;
-        }
-        (slot, v) => {
-            let fits = matches!(
-                (&*slot, v),
-                (Value::Null, _)
-                    | (Value::Number(_), Value::Number(_))
-                    | (Value::Bool(_), Value::Bool(_))
-                    | (Value::String(_), Value::String(_))
-            );
-            if fits {
-                *slot = v.clone();
-            } else {
-                let at = dotted(path);
-                let (want, got) = (kind(slot), kind(v));
-                report.value(&steps(path), &at, format!("expects {want}, got {got} `{v}`"));
-            }
-        }
-    }
 }

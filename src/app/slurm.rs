@@ -1,0 +1,100 @@
+//! `vtb slurm`: the sbatch scripts of a study, written and, if asked, submitted.
+
+use super::*;
+
+/// `vtb slurm`: the job of `study_file` with `resources`, written, printed or submitted.
+pub(super) fn slurm_command(
+    study_file: &Path,
+    out: Option<PathBuf>,
+    resources: crate::slurm::Resources,
+    submit: bool,
+    dry_run: bool,
+) -> Result<ExitCode> {
+    let study = load(study_file)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let job = crate::slurm::ArrayJob {
+        name: study.name.clone(),
+        vtb: std::env::current_exe().context("cannot find the vtb binary's own path")?,
+        study: std::fs::canonicalize(study_file).with_context(|| format!("cannot resolve {}", study_file.display()))?,
+        out: std::path::absolute(&out).with_context(|| format!("cannot resolve {}", out.display()))?,
+        cases: study.cases.len(),
+        resources,
+    };
+    write_or_submit(&job, submit, dry_run)
+}
+
+fn write_or_submit(job: &crate::slurm::ArrayJob, submit: bool, dry_run: bool) -> Result<ExitCode> {
+    use crate::slurm::parse_job_id;
+    let warnings = job.check().map_err(|e| {
+        UsageError(StudyError::Problems {
+            path: job.study.clone(),
+            problems: vec![crate::study::Problem { at: None, key: None, message: e }],
+        })
+    })?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    let (array, merge) = (job.array_script(), job.merge_script());
+    let (array_path, merge_path) = (job.slurm_dir().join("array.sbatch"), job.slurm_dir().join("merge.sbatch"));
+    let submit_lines = format!(
+        "A=$(sbatch --parsable {})
+sbatch --parsable --dependency=afterany:${{A%%;*}} {}",
+        crate::slurm::shell_quote(&array_path.display().to_string()),
+        crate::slurm::shell_quote(&merge_path.display().to_string())
+    );
+    if dry_run {
+        println!(
+            "# {}
+{array}
+# {}
+{merge}
+# submit with:
+{submit_lines}",
+            array_path.display(),
+            merge_path.display()
+        );
+        return Ok(ExitCode::from(EXIT_OK));
+    }
+    // Slurm does not create the folders of --output: make them before anything is submitted.
+    std::fs::create_dir_all(job.log_dir()).with_context(|| format!("cannot create {}", job.log_dir().display()))?;
+    write_text(&array_path, &array)?;
+    write_text(&merge_path, &merge)?;
+    if !submit {
+        eprintln!("wrote {} and {}; submit with:", array_path.display(), merge_path.display());
+        println!("{submit_lines}");
+        return Ok(ExitCode::from(EXIT_OK));
+    }
+    let sbatch = |args: &[&str]| -> Result<String> {
+        let o = std::process::Command::new("sbatch").args(args).output().map_err(|e| {
+            anyhow::anyhow!("cannot run sbatch ({e}): is this a Slurm login node with SLURM_CONF set? (--dry-run prints the scripts)")
+        })?;
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        if !o.status.success() {
+            bail!("sbatch {} failed: {}{}", args.join(" "), String::from_utf8_lossy(&o.stderr).trim(), stdout.trim());
+        }
+        parse_job_id(&stdout).with_context(|| format!("sbatch printed no job id: {stdout:?}"))
+    };
+    let array_id = sbatch(&["--parsable", &array_path.display().to_string()])?;
+    let dependency = format!("--dependency=afterany:{array_id}");
+    let merge_id = match sbatch(&["--parsable", &dependency, &merge_path.display().to_string()]) {
+        Ok(id) => id,
+        Err(e) => {
+            eprintln!(
+                "the merge job was not submitted; the array job {array_id} runs. Submit the merge later with:
+                         sbatch {dependency} {}",
+                merge_path.display()
+            );
+            return Err(e);
+        }
+    };
+    println!("submitted: array {array_id} merge {merge_id}");
+    eprintln!(
+        "array job {array_id}: {} shards of {}; merge job {merge_id} runs after it ends (afterany) and writes {}. \
+         Watch with `squeue -j {array_id},{merge_id}`; logs in {}.",
+        job.resources.shards,
+        job.name,
+        job.out.display(),
+        job.log_dir().display()
+    );
+    Ok(ExitCode::from(EXIT_OK))
+}

@@ -1,0 +1,154 @@
+//! The base case of a study: a preset with the `[base]` overrides merged in, every
+//! unknown or mistyped key reported at its place.
+
+use super::*;
+
+/// The base case: the preset with the overrides of `[base]` merged in. Every unknown
+/// or mistyped key is reported; `None` if there was one.
+pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case> {
+    let at_preset = [Step::Key("base"), Step::Key("preset")];
+    let case = match base.get("preset") {
+        None => preset::paper_case(preset::PaperType::Smooth),
+        Some(toml::Value::String(s)) if s == "paper" => preset::paper_case(preset::PaperType::Smooth),
+        Some(toml::Value::String(s)) => {
+            let hint = did_you_mean(s, ["paper"]);
+            report.value(&at_preset, "preset", format!("unknown preset `{s}`{hint}; built in: paper"));
+            return None;
+        }
+        Some(_) => {
+            report.value(&at_preset, "preset", "the preset is named by a word, e.g. \"paper\"");
+            return None;
+        }
+    };
+    let mut tree = serde_json::to_value(&case).ok()?;
+    let mut overrides = base.clone();
+    overrides.remove("preset");
+    let overrides = serde_json::to_value(&overrides).ok()?;
+    let before = report.problems.len();
+    merge(&mut tree, &overrides, &mut vec![], report);
+    if report.problems.len() > before {
+        return None;
+    }
+    match serde_json::from_value(tree) {
+        Ok(case) => Some(case),
+        Err(e) => {
+            let msg = e.to_string();
+            let key = msg.split('`').nth(1).unwrap_or("base").to_string();
+            report.key(&[Step::Key("base")], &key, format!("in [base]: {msg}"));
+            None
+        }
+    }
+}
+
+/// One step of a path in the model tree.
+#[derive(Debug, Clone)]
+pub(super) enum Seg {
+    Key(String),
+    Index(usize),
+}
+
+pub(super) fn steps(path: &[Seg]) -> Vec<Step<'_>> {
+    std::iter::once(Step::Key("base"))
+        .chain(path.iter().map(|s| match s {
+            Seg::Key(k) => Step::Key(k),
+            Seg::Index(i) => Step::Index(*i),
+        }))
+        .collect()
+}
+
+pub(super) fn dotted(path: &[Seg]) -> String {
+    let parts: Vec<String> = path
+        .iter()
+        .map(|s| match s {
+            Seg::Key(k) => k.clone(),
+            Seg::Index(i) => i.to_string(),
+        })
+        .collect();
+    parts.join(".")
+}
+
+pub(super) fn kind(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "nothing",
+        Value::Bool(_) => "true or false",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a word",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "a table",
+    }
+}
+
+/// Merges `over` into `into`: tables field by field, lists of tables element by element
+/// (each element starting from the preset's first), a table with index keys into the
+/// elements it names, anything else replaced. A key the
+/// model does not have, or a value of the wrong kind, is reported at its place.
+pub(super) fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Report) {
+    match (into, over) {
+        (Value::Object(a), Value::Object(b)) => {
+            for (k, v) in b {
+                path.push(Seg::Key(k.clone()));
+                match a.get_mut(k) {
+                    Some(slot) => merge(slot, v, path, report),
+                    None => {
+                        let known: Vec<&str> = a.keys().map(String::as_str).collect();
+                        let hint = did_you_mean(k, known.iter().copied());
+                        let at = dotted(path);
+                        report.key(
+                            &steps(path),
+                            &at,
+                            format!("unknown parameter `{k}`{hint} (known here: {})", known.join(", ")),
+                        );
+                    }
+                }
+                path.pop();
+            }
+        }
+        // `layout.spans.0.damping_ratio = 0.01`: list elements by index, as on an axis.
+        (Value::Array(a), Value::Object(b)) if b.keys().all(|k| k.parse::<usize>().is_ok()) => {
+            for (k, v) in b {
+                path.push(Seg::Key(k.clone()));
+                match k.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                    Some(slot) => merge(slot, v, path, report),
+                    None => {
+                        let (at, len) = (dotted(path), a.len());
+                        report.key(&steps(path), &at, format!("the list has {len} elements: index it with 0..{len}"));
+                    }
+                }
+                path.pop();
+            }
+        }
+        (Value::Array(a), Value::Array(b)) => {
+            let template = a.first().filter(|t| t.is_object()).cloned();
+            let mut merged = Vec::with_capacity(b.len());
+            for (i, item) in b.iter().enumerate() {
+                path.push(Seg::Index(i));
+                match (&template, item) {
+                    (Some(t), Value::Object(_)) => {
+                        let mut slot = t.clone();
+                        merge(&mut slot, item, path, report);
+                        merged.push(slot);
+                    }
+                    _ => merged.push(item.clone()),
+                }
+                path.pop();
+            }
+            *a = merged;
+        }
+        (slot, v) => {
+            let fits = matches!(
+                (&*slot, v),
+                (Value::Null, _)
+                    | (Value::Number(_), Value::Number(_))
+                    | (Value::Bool(_), Value::Bool(_))
+                    | (Value::String(_), Value::String(_))
+            );
+            if fits {
+                *slot = v.clone();
+            } else {
+                let at = dotted(path);
+                let (want, got) = (kind(slot), kind(v));
+                report.value(&steps(path), &at, format!("expects {want}, got {got} `{v}`"));
+            }
+        }
+    }
+}

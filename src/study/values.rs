@@ -1,0 +1,97 @@
+//! Values of axes, case entries and bounds: their kinds, ranges and checks.
+
+use super::*;
+
+/// Checks a value for a study key: its type and, for a model path, that the path exists
+/// in the base case and takes this value.
+pub(super) fn check_param(key: &str, value: &AxisValue, base_tree: Option<&Value>) -> Result<(), String> {
+    let param = Param::parse(key);
+    params::check_value(&param, value)?;
+    if let (Param::Path(p), AxisValue::Number(x), Some(tree)) = (&param, value, base_tree) {
+        params::set_path(&mut tree.clone(), p, *x).map_err(|m| {
+            if p.contains('.') {
+                m
+            } else {
+                let known: Vec<&str> =
+                    params::NAMED.iter().copied().chain(tree.as_object().into_iter().flat_map(|o| o.keys().map(String::as_str))).collect();
+                format!("unknown study parameter `{p}`{} (named parameters: {}; or a model path such as vehicle.car_body_mass_kg)", did_you_mean(p, known.iter().copied()), params::NAMED.join(", "))
+            }
+        })?;
+    }
+    Ok(())
+}
+
+/// A bound's problem: the field to point at and what is wrong.
+pub(super) fn check_bound(b: &Bound) -> Result<(), (&'static str, String)> {
+    if crate::output::columns::peak_column(&b.column).is_none() {
+        let names: Vec<&str> = crate::output::columns::PEAK_COLUMNS.iter().map(|c| c.name).collect();
+        let hint = did_you_mean(&b.column, names.iter().copied());
+        return Err((
+            "column",
+            format!("unknown peak column `{}`{hint}; bounds apply to: {}", b.column, names.join(", ")),
+        ));
+    }
+    match (b.min, b.max) {
+        (None, None) => Err(("column", "a bound needs `max`, `min` or both".into())),
+        (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => Err((
+            if hi.is_some_and(|v| !v.is_finite()) { "max" } else { "min" },
+            "bounds must be finite numbers".into(),
+        )),
+        (Some(lo), Some(hi)) if lo > hi => Err(("min", format!("min = {lo} is above max = {hi}"))),
+        _ => Ok(()),
+    }
+}
+
+pub(super) fn axis_value(v: &toml::Value) -> Result<AxisValue, String> {
+    match v {
+        toml::Value::Integer(i) => Ok(AxisValue::Number(*i as f64)),
+        toml::Value::Float(f) => Ok(AxisValue::Number(*f)),
+        toml::Value::String(s) => Ok(AxisValue::Text(s.clone())),
+        other => Err(format!("a number or a word expected, got `{other}`")),
+    }
+}
+
+pub(super) fn axis_values(axis: &file::AxisDef) -> Result<Vec<AxisValue>, String> {
+    let values = match (&axis.values, &axis.range) {
+        (Some(_), Some(_)) => return Err("give `values` or `range`, not both".into()),
+        (None, None) => return Err("an axis needs `values` or `range`".into()),
+        (Some(list), None) => list.iter().map(axis_value).collect::<Result<Vec<_>, _>>()?,
+        (None, Some(r)) => {
+            if !(r.start.is_finite() && r.stop.is_finite() && r.step.is_finite()) {
+                return Err("range start, stop and step must be finite".into());
+            }
+            if r.step == 0.0 || (r.stop - r.start) * r.step < 0.0 {
+                return Err(format!(
+                    "range step {} does not lead from {} to {}: it must be nonzero and of the sign of stop - start",
+                    r.step, r.start, r.stop
+                ));
+            }
+            let n = ((r.stop - r.start) / r.step + 1e-9).floor();
+            if n >= MAX_CASES as f64 {
+                return Err(format!("range gives {n} values, more than the {MAX_CASES} allowed"));
+            }
+            // By index, never by accumulation, rounded to the decimals the file wrote, so
+            // 0.1 + 6 x 0.1 is 0.7 and not 0.7000000000000001.
+            let decimals = decimals(r.start).max(decimals(r.step)).min(15);
+            let scale = 10f64.powi(decimals as i32);
+            (0..=n as usize)
+                .map(|i| AxisValue::Number(((r.start + i as f64 * r.step) * scale).round() / scale))
+                .collect()
+        }
+    };
+    if values.is_empty() {
+        return Err("an axis needs at least one value".into());
+    }
+    let mut seen: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+    seen.sort();
+    if let Some(w) = seen.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("value {} is given twice", w[0]));
+    }
+    Ok(values)
+}
+
+/// Digits after the decimal point in the shortest form of `x`.
+pub(super) fn decimals(x: f64) -> usize {
+    let s = format!("{x}");
+    s.split_once('.').map_or(0, |(_, frac)| frac.len())
+}
