@@ -69,6 +69,21 @@ impl std::fmt::Display for Warning {
     }
 }
 
+/// The `what` of the refusal of a train that does not fit on the track between its
+/// margins; [`TRAIN_FIT_PARAMETERS`] are what sets it.
+pub const TRAIN_FIT: &str = "vehicle and run margins";
+
+/// The parameters a train's fit on the track depends on, in the order to point at.
+pub const TRAIN_FIT_PARAMETERS: [&str; 7] = [
+    "train.count",
+    "train.coupling_distance_m",
+    "run.entry_margin_m",
+    "run.exit_margin_m",
+    "layout.left_embankment_m",
+    "layout.right_embankment_m",
+    "layout.spans",
+];
+
 /// Largest mesh accepted, in elements along the track.
 pub const MAX_ELEMENTS: usize = 1_000_000;
 
@@ -129,7 +144,7 @@ impl Case {
         let (start, end) = self.front_wheel_travel_m(&vehicle);
         if start >= end {
             return Err(ModelError::Inconsistent {
-                what: "vehicle and run margins".into(),
+                what: TRAIN_FIT.into(),
                 detail: format!(
                     "the train ({:.3} m between first and last wheel) with entry margin {} m and exit margin {} m \
                      does not fit on the {length} m track",

@@ -280,7 +280,17 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
                 let at = locate_parameter(report.map, &key, &file);
                 report.problems.push(Problem { at, key: Some(key), message });
             }
-            None => report.problems.push(Problem { at: None, key: None, message }),
+            None => {
+                // A problem of several parameters: point at the first of them the file sets.
+                let related: &[&str] = if message.starts_with(crate::model::case::TRAIN_FIT) {
+                    &crate::model::case::TRAIN_FIT_PARAMETERS
+                } else {
+                    &[]
+                };
+                let found = related.iter().find_map(|k| locate_parameter(report.map, k, &file).map(|at| (k, at)));
+                let (at, key) = found.map_or((None, None), |(k, at)| (Some(at), Some(k.to_string())));
+                report.problems.push(Problem { at, key, message });
+            }
         }
     }
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
