@@ -192,17 +192,20 @@ fn random_study(rng: &mut Rng) -> String {
     s
 }
 
-fn check(text: &str) {
+/// Parses `text` and checks the contract; true if the study was accepted.
+fn check(text: &str) -> bool {
     let got = std::panic::catch_unwind(AssertUnwindSafe(|| Study::from_text(Path::new("fuzz.toml"), text)));
     match got {
         Err(_) => panic!("Study::from_text panicked on:\n{text}"),
         Ok(Ok(study)) => {
             assert!((1..=MAX_CASES).contains(&study.cases.len()), "{} cases from:\n{text}", study.cases.len());
             assert!(study.cases.iter().enumerate().all(|(i, c)| c.index == i), "indices in order for:\n{text}");
+            true
         }
         Ok(Err(e)) => {
             let msg = e.to_string();
             assert!(msg.starts_with("fuzz.toml"), "the error names the file: {msg}\nfor:\n{text}");
+            false
         }
     }
 }
@@ -228,11 +231,10 @@ fn random_study_files_never_panic() {
     let mut rng = Rng(0x0123_4567_89ab_cdef);
     let (mut ok, mut refused) = (0, 0);
     for _ in 0..2000 {
-        let text = random_study(&mut rng);
-        check(&text);
-        match Study::from_text(Path::new("fuzz.toml"), &text) {
-            Ok(_) => ok += 1,
-            Err(_) => refused += 1,
+        if check(&random_study(&mut rng)) {
+            ok += 1;
+        } else {
+            refused += 1;
         }
     }
     // Both outcomes occur, so the generator exercises expansion as well as refusals.

@@ -11,7 +11,11 @@ mod run;
 mod slurm;
 
 use crate::cli::Command;
-use crate::output::{atomic::write_text, bounds, parquet, summary, table::PeakTable};
+use crate::output::{
+    atomic::{discard, write_text},
+    bounds, parquet, summary,
+    table::PeakTable,
+};
 use crate::study::{Study, StudyError, fingerprint, journal, runner};
 use anyhow::{Context, Result, bail};
 use std::io::IsTerminal;

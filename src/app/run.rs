@@ -52,44 +52,20 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         }
         return Ok(ExitCode::from(EXIT_OK));
     }
-    let out = args.out.unwrap_or_else(|| {
-        let base = PathBuf::from("results").join(&study.name);
-        match shard {
-            Some((i, n)) => base.join(format!("shard-{i}-of-{n}")),
-            None => base,
-        }
-    });
+    let out = args.out.unwrap_or_else(|| default_out(&study.name, shard));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let _lock = lock_folder(&out)?;
     // The folder never shows an older run's table as if it were this run's, nor the
     // temporary files of a run killed while writing.
-    if let Ok(entries) = std::fs::read_dir(&out) {
-        for e in entries.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if name.starts_with('.')
-                && name.ends_with(".tmp")
-                && OUTPUT_FILES.iter().any(|f| name.starts_with(&format!(".{f}.")))
-            {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
     for name in OUTPUT_FILES {
-        match std::fs::remove_file(out.join(name)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(e).with_context(|| format!("cannot replace {}", out.join(name).display()));
-            }
-            _ => {}
-        }
+        discard(&out.join(name)).with_context(|| format!("cannot replace {}", out.join(name).display()))?;
     }
 
     // Cases an interrupted run of the same models already finished.
-    let mut done: Vec<runner::CaseOutcome> = vec![];
-    let mut todo: Vec<crate::study::StudyCase> = cases.clone();
-    if args.resume {
+    let (done, todo): (Vec<runner::CaseOutcome>, Vec<crate::study::StudyCase>) = if args.resume {
         let (records, torn) = journal::read_records(&out)
             .with_context(|| format!("cannot read {}", journal::progress_dir(&out).display()))?;
-        todo.clear();
+        let (mut done, mut todo) = (vec![], vec![]);
         for c in &cases {
             match records.get(&fingerprint::case_fingerprint(c)) {
                 Some(r) => done.push(r.outcome(c.index)),
@@ -104,7 +80,10 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
             todo.len(),
             if torn > 0 { format!(" ({torn} record(s) cut short by the interruption ignored)") } else { String::new() }
         );
-    }
+        (done, todo)
+    } else {
+        (vec![], cases.clone())
+    };
 
     let stop = Arc::new(AtomicBool::new(false));
     for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
@@ -129,8 +108,8 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     if report.stopped {
         let finished = done.len() + report.outcomes.len();
         let mut resume = format!("vtb run {} --resume", path.display());
-        if let Some(o) = args_out_given(&out, &study.name, shard) {
-            resume.push_str(&format!(" --out {o}"));
+        if out != default_out(&study.name, shard) {
+            resume.push_str(&format!(" --out {}", out.display()));
         }
         if let Some((i, n)) = shard {
             resume.push_str(&format!(" --shard {i}/{n}"));
@@ -181,11 +160,12 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     Ok(code)
 }
 
-/// `out` as the user must give it again, or `None` when it is the default folder.
-fn args_out_given(out: &Path, name: &str, shard: Option<(usize, usize)>) -> Option<String> {
-    let mut default = PathBuf::from("results").join(name);
-    if let Some((i, n)) = shard {
-        default = default.join(format!("shard-{i}-of-{n}"));
+/// The output folder when `--out` is not given: `results/<study>/`, and for a shard
+/// `results/<study>/shard-I-of-N/`.
+fn default_out(study_name: &str, shard: Option<(usize, usize)>) -> PathBuf {
+    let base = PathBuf::from("results").join(study_name);
+    match shard {
+        Some((i, n)) => base.join(format!("shard-{i}-of-{n}")),
+        None => base,
     }
-    (out != default).then(|| out.display().to_string())
 }

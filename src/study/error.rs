@@ -35,16 +35,6 @@ pub enum StudyError {
     Problems { path: PathBuf, problems: Vec<Problem> },
 }
 
-impl StudyError {
-    /// The problems found (empty for a read error).
-    pub fn problems(&self) -> &[Problem] {
-        match self {
-            StudyError::Read { .. } => &[],
-            StudyError::Problems { problems, .. } => problems,
-        }
-    }
-}
-
 fn describe(path: &std::path::Path, problems: &[Problem]) -> String {
     let path = path.display();
     match problems {

@@ -108,6 +108,7 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
     for (i, table) in file.cases.iter().enumerate() {
         let mut case_name = format!("case{i}");
         let mut sets = vec![];
+        let mut scratch = base_tree.clone();
         for (k, v) in table {
             let at = [Step::Key("case"), Step::Index(i), Step::Key(k)];
             if k == "name" {
@@ -117,7 +118,7 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
                 }
                 continue;
             }
-            match axis_value(v).and_then(|value| check_param(k, &value, base_tree.as_ref()).map(|_| value)) {
+            match axis_value(v).and_then(|value| check_param(k, &value, scratch.as_mut()).map(|_| value)) {
                 Ok(value) => sets.push((k.clone(), value)),
                 Err(m) => report.value(&at, k, m),
             }
@@ -157,8 +158,9 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             }
         };
         let mut ok = true;
+        let mut scratch = base_tree.clone();
         for (j, v) in values.iter().enumerate() {
-            if let Err(m) = check_param(k, v, base_tree.as_ref()) {
+            if let Err(m) = check_param(k, v, scratch.as_mut()) {
                 let at = match axis.values {
                     Some(_) => vec![Step::Key("axis"), Step::Index(i), Step::Key("values"), Step::Index(j)],
                     None => vec![Step::Key("axis"), Step::Index(i), Step::Key("range")],

@@ -3,22 +3,26 @@
 use super::*;
 
 /// Checks a value for a study key: its type and, for a model path, that the path exists
-/// in the base case and takes this value.
-pub(super) fn check_param(key: &str, value: &AxisValue, base_tree: Option<&Value>) -> Result<(), String> {
+/// in the base case and takes this value. `scratch` is a copy of the base case's tree
+/// that the check writes the value into; one copy serves every value of an axis.
+pub(super) fn check_param(key: &str, value: &AxisValue, scratch: Option<&mut Value>) -> Result<(), String> {
     let param = Param::parse(key);
     params::check_value(&param, value)?;
-    if let (Param::Path(p), AxisValue::Number(x), Some(tree)) = (&param, value, base_tree) {
-        params::set_path(&mut tree.clone(), p, *x).map_err(|m| {
-            if p.contains('.') {
-                m
-            } else {
-                let known: Vec<&str> =
-                    params::NAMED.iter().copied().chain(tree.as_object().into_iter().flat_map(|o| o.keys().map(String::as_str))).collect();
-                format!("unknown study parameter `{p}`{} (named parameters: {}; or a model path such as vehicle.car_body_mass_kg)", did_you_mean(p, known.iter().copied()), params::NAMED.join(", "))
-            }
-        })?;
-    }
-    Ok(())
+    let (Param::Path(p), AxisValue::Number(x), Some(tree)) = (&param, value, scratch) else { return Ok(()) };
+    let set = params::set_path(tree, p, *x);
+    set.map_err(|m| {
+        if p.contains('.') {
+            return m;
+        }
+        let top = tree.as_object().into_iter().flat_map(|o| o.keys().map(String::as_str));
+        let known: Vec<&str> = params::NAMED.iter().copied().chain(top).collect();
+        format!(
+            "unknown study parameter `{p}`{} (named parameters: {}; or a model path such as \
+             vehicle.car_body_mass_kg)",
+            did_you_mean(p, known.iter().copied()),
+            params::NAMED.join(", ")
+        )
+    })
 }
 
 /// A bound's problem: the field to point at and what is wrong.
