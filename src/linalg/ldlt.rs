@@ -176,36 +176,18 @@ impl SkylineLdlt {
         }
     }
 
-    /// Forward, diagonal and backward substitution for `M` interleaved columns.
-    ///
-    /// The forward dot products run on two independent sets of accumulators (even and
-    /// odd terms): a single chain of dependent adds is latency-bound, and rows are short.
+    /// Forward, diagonal and backward substitution for `M` interleaved columns; both
+    /// sweeps are [`block_dot`]s over a row of the factor (forward: `L`, backward: `Lᵀ`).
     fn sweep<const M: usize>(&self, b: &mut [f64], start: usize) {
         let n = self.order();
         // Forward: z_i = b_i - Σ L_ij z_j (rows before `start` are done).
         for i in start..n {
             let (fi, oi) = self.rows[i];
             let li = &self.l[oi..oi + i - fi];
-            let zs = &b[fi * M..i * M];
-            let mut acc0 = [0.0; M];
-            let mut acc1 = [0.0; M];
-            let mut pairs = li.chunks_exact(2).zip(zs.chunks_exact(2 * M));
-            for (l2, z2) in pairs.by_ref() {
-                for c in 0..M {
-                    acc0[c] += l2[0] * z2[c];
-                    acc1[c] += l2[1] * z2[M + c];
-                }
-            }
-            if li.len() % 2 == 1 {
-                let l = li[li.len() - 1];
-                let z = &zs[zs.len() - M..];
-                for c in 0..M {
-                    acc0[c] += l * z[c];
-                }
-            }
+            let sum = block_dot::<M>(li, &b[fi * M..i * M]);
             let zi = &mut b[i * M..i * M + M];
             for c in 0..M {
-                zi[c] -= acc0[c] + acc1[c];
+                zi[c] -= sum[c];
             }
         }
         // Diagonal.
@@ -219,29 +201,42 @@ impl SkylineLdlt {
             let (lj, oj) = self.lt_rows[j];
             let uj = &self.lt[oj..oj + lj - j];
             let (head, tail) = b.split_at_mut((j + 1) * M);
-            let xs = &tail[..(lj - j) * M];
-            let mut acc0 = [0.0; M];
-            let mut acc1 = [0.0; M];
-            let mut pairs = uj.chunks_exact(2).zip(xs.chunks_exact(2 * M));
-            for (u2, x2) in pairs.by_ref() {
-                for c in 0..M {
-                    acc0[c] += u2[0] * x2[c];
-                    acc1[c] += u2[1] * x2[M + c];
-                }
-            }
-            if uj.len() % 2 == 1 {
-                let u = uj[uj.len() - 1];
-                let x = &xs[xs.len() - M..];
-                for c in 0..M {
-                    acc0[c] += u * x[c];
-                }
-            }
+            let sum = block_dot::<M>(uj, &tail[..(lj - j) * M]);
             let zj = &mut head[j * M..];
             for c in 0..M {
-                zj[c] -= acc0[c] + acc1[c];
+                zj[c] -= sum[c];
             }
         }
     }
+}
+
+/// `Σ_k a_k x_k` for `M` interleaved columns (`x` holds `M` values per `k`).
+///
+/// Two independent sets of accumulators (even and odd `k`): a single chain of dependent
+/// adds is latency-bound, and the rows of the factor are short.
+#[inline(always)]
+fn block_dot<const M: usize>(a: &[f64], x: &[f64]) -> [f64; M] {
+    let mut acc0 = [0.0; M];
+    let mut acc1 = [0.0; M];
+    let mut pairs = a.chunks_exact(2).zip(x.chunks_exact(2 * M));
+    for (a2, x2) in pairs.by_ref() {
+        for c in 0..M {
+            acc0[c] += a2[0] * x2[c];
+            acc1[c] += a2[1] * x2[M + c];
+        }
+    }
+    if a.len() % 2 == 1 {
+        let last = a[a.len() - 1];
+        let xl = &x[x.len() - M..];
+        for c in 0..M {
+            acc0[c] += last * xl[c];
+        }
+    }
+    let mut sum = [0.0; M];
+    for c in 0..M {
+        sum[c] = acc0[c] + acc1[c];
+    }
+    sum
 }
 
 /// `Σ a_k x_k` with four partial sums.
