@@ -12,11 +12,14 @@ pub enum ModelError {
 }
 
 impl ModelError {
-    /// The parameter (or group of parameters) the error is about.
-    pub fn parameter(&self) -> &str {
+    /// The parameters the error is about, the most direct first: the one named, or for
+    /// a train that does not fit on its track every parameter the fit depends on.
+    pub fn parameters(&self) -> Vec<&str> {
+        use crate::model::case::{TRAIN_FIT, TRAIN_FIT_PARAMETERS};
         match self {
-            Self::InvalidParameter { name, .. } => name,
-            Self::Inconsistent { what, .. } => what,
+            Self::InvalidParameter { name, .. } => vec![name],
+            Self::Inconsistent { what, .. } if what == TRAIN_FIT => TRAIN_FIT_PARAMETERS.to_vec(),
+            Self::Inconsistent { what, .. } => vec![what],
         }
     }
 

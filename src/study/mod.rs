@@ -226,9 +226,9 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             };
             let typed: Vec<(Param, AxisValue)> =
                 assignments.iter().map(|(n, v)| (Param::parse(n), v.clone())).collect();
-            let built = params::apply(&base, &typed).map_err(|m| (m, None)).and_then(|c| match c.validate() {
+            let built = params::apply(&base, &typed).map_err(|m| (m, vec![])).and_then(|c| match c.validate() {
                 Ok(w) => Ok((c, w)),
-                Err(e) => Err((e.to_string(), Some(e.parameter().to_string()))),
+                Err(e) => Err((e.to_string(), e.parameters().iter().map(|p| p.to_string()).collect())),
             });
             match built {
                 Ok((case, warnings)) => {
@@ -238,9 +238,9 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
                         .collect();
                     cases.push(StudyCase { index, name, values, case, warnings });
                 }
-                Err((message, parameter)) => {
+                Err((message, parameters)) => {
                     // The same reason for many cases is said once, with the cases it hits.
-                    let culprit = parameter.and_then(|p| culprit_key(&p, &assignments));
+                    let culprit = culprit_key(&parameters, &assignments, report.map, &file);
                     n_invalid += 1;
                     match reason_at.get(&(message.clone(), culprit.clone())) {
                         Some(&k) => invalid[k].2.push(index),
@@ -277,37 +277,38 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             format!(" [{} of {n_cases} cases: {}{more}]", hit.len(), shown.join(", "))
         };
         let message = format!("{message}{which}");
-        match culprit {
-            Some(key) => {
-                let at = locate_parameter(report.map, &key, &file);
-                report.problems.push(Problem { at, key: Some(key), message });
-            }
-            None => {
-                // A problem of several parameters: point at the first of them the file sets.
-                let related: &[&str] = if message.starts_with(crate::model::case::TRAIN_FIT) {
-                    &crate::model::case::TRAIN_FIT_PARAMETERS
-                } else {
-                    &[]
-                };
-                let found = related.iter().find_map(|k| locate_parameter(report.map, k, &file).map(|at| (k, at)));
-                let (at, key) = found.map_or((None, None), |(k, at)| (Some(at), Some(k.to_string())));
-                report.problems.push(Problem { at, key, message });
-            }
-        }
+        let at = culprit.as_deref().and_then(|key| locate_parameter(report.map, key, &file));
+        report.problems.push(Problem { at, key: culprit, message });
     }
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
 
-/// The study key that sets model parameter `parameter` in a case: the axis or case entry
-/// that sets it, else its own dotted path (for `[base]`); `None` for a problem of several
-/// parameters together.
-fn culprit_key(parameter: &str, assignments: &[(String, AxisValue)]) -> Option<String> {
-    if parameter.contains(' ') {
-        return None;
-    }
+/// The study key to point at for an error about `parameters` (most direct first): the
+/// axis or case entry that sets one of them, else the first the file's `[base]` sets,
+/// else, for an error about one parameter, its own dotted path.
+fn culprit_key(
+    parameters: &[String],
+    assignments: &[(String, AxisValue)],
+    map: &SourceMap,
+    file: &StudyFile,
+) -> Option<String> {
     // `layout.spans[0].length_m` is written `layout.spans.0.length_m` in a study.
-    let dotted = parameter.replace('[', ".").replace(']', "");
-    let named = match dotted.as_str() {
+    let dotted: Vec<String> = parameters.iter().map(|p| p.replace('[', ".").replace(']', "")).collect();
+    if let Some(key) = dotted.iter().find_map(|d| set_by(d, assignments)) {
+        return Some(key);
+    }
+    if let Some(d) = dotted.iter().find(|d| locate_parameter(map, d, file).is_some()) {
+        return Some(d.clone());
+    }
+    match &dotted[..] {
+        [one] if !one.contains(' ') => Some(one.clone()),
+        _ => None,
+    }
+}
+
+/// The axis or case entry among `assignments` that sets model parameter `dotted`.
+fn set_by(dotted: &str, assignments: &[(String, AxisValue)]) -> Option<String> {
+    let named = match dotted {
         p if p.starts_with("irregularities.dips.") => match p.rsplit('.').next() {
             Some("centre_m") => Some("dip_centre_m"),
             Some("depth_m") => Some("dip_depth_mm"),
@@ -335,7 +336,7 @@ fn culprit_key(parameter: &str, assignments: &[(String, AxisValue)]) -> Option<S
             .then(|| assignments.iter().find(|(n, _)| n == "irregularity").map(|(n, _)| n.clone()))
             .flatten()
     };
-    found.or_else(irregular).or(Some(dotted))
+    found.or_else(irregular)
 }
 
 /// Where `key` is set in the file: an axis or case entry of that name, or its path in
