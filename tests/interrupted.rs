@@ -44,9 +44,10 @@ fn run(study: &Path, out: &Path, extra: &[&str]) -> Output {
         .unwrap()
 }
 
-fn spawn(study: &Path, out: &Path) -> Child {
+fn spawn(study: &Path, out: &Path, extra: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_vtb"))
         .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"])
+        .args(extra)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap()
@@ -96,7 +97,7 @@ fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
 
     // SIGKILL part-way: no table, the finished cases are on disk.
     let out = dir.join("killed");
-    let mut child = spawn(&study, &out);
+    let mut child = spawn(&study, &out, &[]);
     interrupt_after(&mut child, &out, 5, "-KILL");
     child.wait().unwrap();
     assert!(!out.join("peaks.csv").exists() && !out.join("peaks.parquet").exists(), "no table from a killed run");
@@ -104,7 +105,7 @@ fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
     assert!((5..N_CASES).contains(&after_kill), "{after_kill} cases recorded");
 
     // Resume, and interrupt that with SIGINT: it stops cleanly, keeps what finished, says how to go on.
-    let mut child = spawn_resume(&study, &out);
+    let mut child = spawn(&study, &out, &["--resume"]);
     interrupt_after(&mut child, &out, after_kill + 5, "-INT");
     let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
@@ -126,21 +127,13 @@ fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
     assert_eq!(manifest["resumed_cases"], after_int);
 }
 
-fn spawn_resume(study: &Path, out: &Path) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_vtb"))
-        .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1", "--resume"])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap()
-}
-
 #[test]
 fn a_changed_case_is_not_taken_from_an_old_record() {
     // Resume after editing the study: only cases whose model is unchanged are reused.
     let dir = scratch("changed");
     let study_path = study(&dir);
     let out = dir.join("out");
-    let mut child = spawn(&study_path, &out);
+    let mut child = spawn(&study_path, &out, &[]);
     interrupt_after(&mut child, &out, 3, "-KILL");
     child.wait().unwrap();
     std::fs::write(&study_path, study_text().replace("length_m = 10.0", "length_m = 12.0")).unwrap();
@@ -158,7 +151,7 @@ fn a_second_run_into_a_busy_folder_is_refused() {
     let dir = scratch("busy");
     let study_path = study(&dir);
     let out = dir.join("out");
-    let mut first = spawn(&study_path, &out);
+    let mut first = spawn(&study_path, &out, &[]);
     let t0 = Instant::now();
     while recorded(&out) < 1 {
         assert!(t0.elapsed() < Duration::from_secs(120) && first.try_wait().unwrap().is_none());
