@@ -19,6 +19,7 @@
 //! - [`linalg`]: skyline matrices and their `L D Lᵀ`.
 //! - [`solve`]: Newmark, the coupled step, the time loop.
 //! - [`output`]: peaks, histories, tables, summaries, bounds.
+//! - [`signal`]: zero-phase band-limiting of histories (the EN deck-acceleration band).
 //! - [`study`]: study files, grid expansion, the parallel runner.
 //! - `cli`, `app`: the command line.
 
@@ -30,6 +31,7 @@ pub mod fe;
 pub mod linalg;
 pub mod model;
 pub mod output;
+pub mod signal;
 pub mod slurm;
 pub mod solve;
 pub mod study;

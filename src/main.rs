@@ -1,14 +1,16 @@
 use clap::Parser;
 use std::process::ExitCode;
-use vtb::app::{EXIT_FAILED, EXIT_USAGE, UsageError};
+use vtb::app::EXIT_USAGE;
 
 fn main() -> ExitCode {
     let cli = vtb::cli::Cli::parse();
     match vtb::app::run(cli.command) {
         Ok(code) => code,
         Err(e) => {
+            // A failed case or a bound is an exit code of its own (1, 3), returned as Ok;
+            // every error is the input's or the system's: usage, invalid input, I/O (2).
             eprintln!("error: {e:#}");
-            ExitCode::from(if e.is::<UsageError>() { EXIT_USAGE } else { EXIT_FAILED })
+            ExitCode::from(EXIT_USAGE)
         }
     }
 }

@@ -129,10 +129,10 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     assert!(err.contains("2 cases are in no part: 1, 4"), "{err}");
     assert!(!dir.join("m1/peaks.csv").exists(), "no table from an incomplete merge");
 
-    // A part given twice: its cases are doubled.
+    // A part given twice: its cases are doubled, an input error (exit 2).
     let o = merge(&[parts[0].clone(), parts[1].clone(), parts[2].clone(), parts[1].clone()], &dir.join("m2"));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("case 1 is in") && err.contains("case 4 is in"), "{err}");
 
     // A part of another study (one parameter changed) is refused.
@@ -141,6 +141,6 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     let foreign = run_shards(&other, &dir.join("other"), 3);
     let o = merge(&[parts[0].clone(), foreign[1].clone(), parts[2].clone()], &dir.join("m3"));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert_ne!(o.status.code(), Some(0));
+    assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("are not shards of one study"), "{err}");
 }

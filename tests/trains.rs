@@ -34,6 +34,10 @@ fn a_standing_train_is_carried_by_its_wheels() {
 fn accelerating_and_braking_keep_the_static_load() {
     let mut case = paper_case(PaperType::Smooth);
     case.layout = Layout { left_embankment_m: 100.0, spans: vec![], right_embankment_m: 100.0 };
+    // Peaks over the whole run: the braking train stops (at 62.5 m) short of the track
+    // midpoint, where the rail is observed by default.
+    case.observation.peak_window = vtb::model::observation::PeakWindow::WholeRun;
+    case.observation.rail_point_m = Some(40.0);
     case.run.time_step_s = 0.001;
     case.run.speed_m_per_s = 15.0;
     case.run.acceleration_m_per_s2 = 1.5;

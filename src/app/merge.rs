@@ -34,6 +34,9 @@ fn read_part(dir: &Path) -> Result<Part> {
             serde_json::from_str(l).with_context(|| format!("{}:{}: not a case record", outcomes_path.display(), i + 1))
         })
         .collect::<Result<Vec<journal::Record>>>()?;
+    if let Some(r) = records.iter().find(|r| !r.verified()) {
+        bail!("{}: the record of case {} fails its checksum (edited or damaged): run that shard again", outcomes_path.display(), r.case);
+    }
     Ok(Part { dir: dir.to_path_buf(), manifest, records })
 }
 
@@ -114,7 +117,9 @@ pub(super) fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
             why.push(format!("case {} is in {}", study.cases[i].name, where_.join(" and ")));
         }
         eprintln!("error: cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
-        return Ok(ExitCode::from(EXIT_FAILED));
+        // Cases that are in no part did not run (1); a case in two parts is a mistake in
+        // the folders given (2).
+        return Ok(ExitCode::from(if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE }));
     }
     let outcomes: Vec<runner::CaseOutcome> = study
         .cases
@@ -138,6 +143,7 @@ pub(super) fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
         wall_s: parts.iter().map(|p| number(p, "wall_time_s")).sum(),
         threads: parts.iter().map(|p| number(p, "threads") as usize).sum(),
         charts: true,
+        shard: None,
         extra: serde_json::json!({
             "merged_from": parts.iter().map(|p| serde_json::json!({
                 "dir": p.dir.display().to_string(),

@@ -91,6 +91,8 @@ struct RunFacts {
     extra: serde_json::Value,
     /// Draw the peak charts (not for a shard: its table is a part).
     charts: bool,
+    /// Which shard of the study this table is, if it is one.
+    shard: Option<(usize, usize)>,
 }
 
 /// Writes peaks.parquet, peaks.csv, summary.md and manifest.json (each whole or not at
@@ -104,13 +106,35 @@ fn write_results(
     run: &RunFacts,
 ) -> Result<ExitCode> {
     let table = PeakTable::from_outcomes(study, cases, outcomes);
-    let violations = bounds::check_bounds(&table, study.bounds())?;
+    let violations = bounds::check_bounds(&table, study.bounds());
+    let models: Vec<crate::model::Case> = cases.iter().map(|c| c.case.clone()).collect();
+    let peak_window = summary::peak_window_words(&models);
+    let lost: Vec<&str> = cases
+        .iter()
+        .filter(|c| {
+            outcomes.iter().any(|o| o.index == c.index && o.result.as_ref().is_ok_and(|p| p.contact_loss_s > 0.0))
+        })
+        .map(|c| c.name.as_str())
+        .collect();
+    if !lost.is_empty() {
+        let shown: Vec<&str> = lost.iter().take(10).copied().collect();
+        eprintln!(
+            "warning: a wheel lost contact (contact force below zero) in {} case(s): {}{}; rigid contact does not \
+             hold past that instant, so their later peaks are outside the model's validity (column contact_loss_s; \
+             bound it with max = 0 to fail such cases)",
+            lost.len(),
+            shown.join(", "),
+            if lost.len() > shown.len() { format!(" and {} more", lost.len() - shown.len()) } else { String::new() }
+        );
+    }
     parquet::write_tables(out, &table)?;
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
         wall_s: run.wall_s,
         threads: run.threads,
+        peak_window: &peak_window,
+        shard: run.shard,
     };
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
     if run.charts {
@@ -141,6 +165,8 @@ fn write_results(
         "wall_time_s": run.wall_s,
         "solver_time_s": outcomes.iter().map(|o| o.solve_s).sum::<f64>(),
         "initial_state": "each case's run.initial_state (static_equilibrium unless set)",
+        "peak_window": peak_window,
+        "contact_loss_cases": lost.len(),
     });
     if let (Some(m), Some(extra)) = (manifest.as_object_mut(), run.extra.as_object()) {
         m.extend(extra.clone());
@@ -194,7 +220,7 @@ fn exit_for(table: &PeakTable, failed: &[usize], violations: &[bounds::Violation
 fn check(table_path: &Path, study_path: &Path) -> Result<ExitCode> {
     let study = load(study_path)?;
     let table = parquet::read_parquet(table_path)?;
-    let violations = bounds::check_bounds(&table, study.bounds())?;
+    let violations = bounds::check_bounds(&table, study.bounds());
     let failed = table.failed_rows();
     eprintln!(
         "{}: {} rows, {} failed, {} bounds, {} violations",

@@ -21,13 +21,39 @@ fn shard_of(given: Option<(usize, usize)>) -> Result<Option<(usize, usize)>> {
         (Some(i), Some(n)) => {
             let shard = crate::cli::parse_shard(&format!("{i}/{n}"))
                 .map_err(|e| anyhow::anyhow!("SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT = {i}/{n}: {e}"))?;
+            eprintln!(
+                "note: SLURM_ARRAY_TASK_ID = {i} and SLURM_ARRAY_TASK_COUNT = {n} are set, so this run is shard \
+                 {}/{} of the study, not the whole study (give --shard 0/1 to run it all); merge the shards' \
+                 folders with `vtb merge DIR... --out DIR`",
+                shard.0, shard.1
+            );
             Ok(Some(shard))
         }
         _ => Ok(None),
     }
 }
 
+/// Most worker threads per core `--threads` accepts: the cases are compute-bound, so
+/// more threads than cores only cost memory and switching.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// The worker count for `--threads` (0 = all cores), refused beyond
+/// [`MAX_THREADS_PER_CORE`] per core.
+fn thread_count(requested: usize) -> Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = MAX_THREADS_PER_CORE * cores;
+    match requested {
+        0 => Ok(cores),
+        n if n > most => bail!(
+            "--threads {n}: at most {most} threads on {cores} cores ({MAX_THREADS_PER_CORE} per core); each case \
+             runs on one thread, so more threads than cores gain nothing (0 = all cores)"
+        ),
+        n => Ok(n),
+    }
+}
+
 pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
+    let n_threads = thread_count(args.threads)?;
     let study = load(path)?;
     let shard = shard_of(args.shard)?;
     let cases = match shard {
@@ -63,7 +89,7 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
 
     // Cases an interrupted run of the same models already finished.
     let (done, todo): (Vec<runner::CaseOutcome>, Vec<crate::study::StudyCase>) = if args.resume {
-        let (records, torn) = journal::read_records(&out)
+        let (records, torn) = journal::read_records(&out, Some(&out.join(OUTCOMES_FILE)))
             .with_context(|| format!("cannot read {}", journal::progress_dir(&out).display()))?;
         let (mut done, mut todo) = (vec![], vec![]);
         for c in &cases {
@@ -78,7 +104,11 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
             done.len(),
             cases.len(),
             todo.len(),
-            if torn > 0 { format!(" ({torn} record(s) cut short by the interruption ignored)") } else { String::new() }
+            if torn > 0 {
+                format!(" ({torn} record(s) cut short by an interruption or failing their checksum ignored)")
+            } else {
+                String::new()
+            }
         );
         (done, todo)
     } else {
@@ -94,8 +124,6 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     }
     let journal = journal::Journal::create(&out)
         .with_context(|| format!("cannot record progress in {}", journal::progress_dir(&out).display()))?;
-    let n_threads =
-        if args.threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { args.threads };
     let progress = !args.quiet && std::io::stderr().is_terminal();
     let started = std::time::SystemTime::now();
     let t0 = std::time::Instant::now();
@@ -127,8 +155,9 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let mut outcomes = done;
     outcomes.extend(report.outcomes);
     outcomes.sort_by_key(|o| o.index);
-    if shard.is_some() {
-        // The part a merge reads: every outcome exactly as computed.
+    {
+        // Every outcome exactly as computed: the part a merge reads, and what `--resume`
+        // on a finished run reuses.
         let lines: Vec<String> = cases
             .iter()
             .zip(&outcomes)
@@ -142,6 +171,7 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         wall_s,
         threads: n_threads,
         charts: shard.is_none(),
+        shard,
         extra: serde_json::json!({
             "shard": shard.map(|(i, n)| format!("{i}/{n}")),
             "case_indices": cases.iter().map(|c| c.index).collect::<Vec<_>>(),

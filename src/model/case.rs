@@ -1,7 +1,7 @@
 //! One case: everything needed to run a simulation, as plain data.
 
 use super::{
-    bridge::Layout, irregularity::Irregularities, observation::Observation, run::RunSettings, track::Track,
+    bridge::Layout, irregularity::Irregularities, observation::{Observation, PeakWindow}, run::RunSettings, track::Track,
     train::Train, vehicle::Vehicle,
 };
 use crate::error::ModelError;
@@ -96,24 +96,49 @@ pub const COARSE_STEP_ADVANCE: f64 = 0.1;
 /// recommends `dt <= T/10`).
 pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
 
+/// A number for a message: four significant digits, in exponent form when large or small.
+fn fmt_number(x: f64) -> String {
+    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) { format!("{x:.3e}") } else { format!("{}", (x * 1e4).round() / 1e4) }
+}
+
+/// The first bending frequencies (Hz, ascending) of a beam over `spans`, pinned at every
+/// support: `f_n = n² π / (2 L²) √(EI/m)` for one span, else the eigenfrequencies of a
+/// dense model with 16 elements per span.
+fn beam_frequencies_hz(spans: &[super::bridge::Span]) -> Vec<f64> {
+    use std::f64::consts::PI;
+    match spans {
+        [one] => (1..=6)
+            .map(|n| {
+                let n = n as f64;
+                n * n * PI / (2.0 * one.length_m.powi(2))
+                    * (one.section.flexural_rigidity_nm2() / one.section.mass_per_length_kg_per_m).sqrt()
+            })
+            .collect(),
+        many => crate::fe::rayleigh::continuous_beam_frequencies(many, 16).iter().map(|w| w / (2.0 * PI)).collect(),
+    }
+}
+
 /// Frequency (Hz) up to which EN 1990 A2, A2.4.4.2.1 asks for the deck acceleration of a
 /// beam: `max(30 Hz, 1.5 f1, f3)`, with `f1`, `f3` its first and third bending frequencies.
 pub fn acceleration_check_frequency_hz(spans: &[super::bridge::Span]) -> f64 {
-    use std::f64::consts::PI;
-    let (f1, f3) = match spans {
-        [one] => {
-            let f = |n: f64| {
-                n * n * PI / (2.0 * one.length_m.powi(2))
-                    * (one.section.flexural_rigidity_nm2() / one.section.mass_per_length_kg_per_m).sqrt()
-            };
-            (f(1.0), f(3.0))
-        }
-        many => {
-            let w = crate::fe::rayleigh::continuous_beam_frequencies(many, 8);
-            (w[0] / (2.0 * PI), w.get(2).copied().unwrap_or(w[w.len() - 1]) / (2.0 * PI))
-        }
-    };
-    30f64.max(1.5 * f1).max(f3)
+    cut_off_hz(&beam_frequencies_hz(spans))
+}
+
+fn cut_off_hz(f: &[f64]) -> f64 {
+    let f3 = f.get(2).copied().unwrap_or(f[f.len() - 1]);
+    30f64.max(1.5 * f[0]).max(f3)
+}
+
+/// The band of the EN 1990 A2 deck-acceleration check on a beam over `spans`
+/// (A2.4.4.2.1: the response counted up to `max(30 Hz, 1.5 f1, f3)`, the modes at that
+/// frequency included): everything up to the cut-off kept, nothing from the beam's next
+/// bending mode above it on (or from 1.5 x the cut-off, if that is lower). For a single
+/// simply supported span the cut-off is `f3 = 9 f1` and the stop `1.5 f3 < f4 = 16 f1`.
+pub fn acceleration_band(spans: &[super::bridge::Span]) -> crate::signal::Band {
+    let f = beam_frequencies_hz(spans);
+    let keep = cut_off_hz(&f);
+    let next = f.iter().copied().find(|&x| x > keep * (1.0 + 1e-9)).unwrap_or(f64::INFINITY);
+    crate::signal::Band { keep_up_to_hz: keep, remove_from_hz: next.min(1.5 * keep) }
 }
 
 impl Case {
@@ -126,6 +151,7 @@ impl Case {
         self.run.validate()?;
         let length = self.layout.track_length_m();
         self.irregularities.validate(length)?;
+        self.observation.validate()?;
 
         let stretches = [self.layout.left_embankment_m, self.layout.right_embankment_m]
             .into_iter()
@@ -175,6 +201,24 @@ impl Case {
                     observed_end - rear_at_end
                 ),
             });
+        }
+        let a = self.run.acceleration_m_per_s2;
+        if a < 0.0 {
+            let v = self.run.speed_m_per_s;
+            let front_at_stop = start + v * v / (2.0 * -a);
+            let needed = observed_end + vehicle.wheelbase_m();
+            if front_at_stop < needed.min(end) {
+                return Err(ModelError::invalid(
+                    "run.acceleration_m_per_s2",
+                    a,
+                    format!(
+                        "at least {} m/s² (braking less): from {v} m/s it stops the train with its front wheel at \
+                         {front_at_stop:.2} m, before its last wheel has left the bridge and observation points \
+                         (front wheel at {needed:.2} m)",
+                        fmt_number(-v * v / (2.0 * (needed.min(end) - start)))
+                    ),
+                ));
+            }
         }
         let steps = self.run.duration_s(end - start) / self.run.effective_time_step_s(end - start);
         if steps > super::run::MAX_STEPS as f64 {
@@ -254,6 +298,29 @@ impl Case {
         let start = self.run.entry_margin_m + vehicle.wheelbase_m();
         let end = self.layout.track_length_m() - self.run.exit_margin_m;
         (start, end)
+    }
+
+    /// The front-wheel positions (m) between which the peaks are taken: the passage
+    /// window of [`PeakWindow::Passage`], or the whole run.
+    pub fn peak_window_front_m(&self, vehicle: &RigidVehicle) -> (f64, f64) {
+        match self.observation.peak_window {
+            PeakWindow::WholeRun => (f64::NEG_INFINITY, f64::INFINITY),
+            PeakWindow::Passage => {
+                let (first, last) = match self.layout.spans.len() {
+                    0 => (self.rail_point_m(), self.rail_point_m()),
+                    n => (self.layout.span_extent_m(0).0, self.layout.span_extent_m(n - 1).1),
+                };
+                let a = self.observation.approach_m;
+                (first - a, last + a + vehicle.wheelbase_m())
+            }
+        }
+    }
+
+    /// Whether some vehicle of the train has a car body (is not moving forces).
+    pub fn has_car_body(&self) -> bool {
+        let single = std::slice::from_ref(&self.vehicle);
+        let vehicles = if self.train.vehicles.is_empty() { single } else { &self.train.vehicles[..] };
+        vehicles.iter().any(|v| !matches!(v, super::vehicle::Vehicle::MovingForces(_)))
     }
 
     /// The rail observation point with its default applied.

@@ -1,8 +1,43 @@
-//! Where the rail and bridge responses are read.
+//! Where the rail and bridge responses are read, and over which part of the run.
 
+use crate::error::ModelError;
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+/// The part of the run the peaks are taken from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PeakWindow {
+    /// From when the first wheel is `approach_m` before the first bridge end until the
+    /// last wheel is `approach_m` past the last one (without spans: before and past the
+    /// rail observation point). Leaves out the start of the run, where the vehicle
+    /// settles on the embankment, and the empty track after the train has gone.
+    #[default]
+    Passage,
+    /// Every time step of the run.
+    WholeRun,
+}
+
+impl PeakWindow {
+    pub fn name(self) -> &'static str {
+        match self {
+            PeakWindow::Passage => "passage",
+            PeakWindow::WholeRun => "whole_run",
+        }
+    }
+}
+
+/// Default length of track before and after the bridge that the passage window takes in
+/// (m). 10 m, about half a car: the wheels' crossing of the embankment-bridge joint,
+/// where the support changes, is inside; the paper car's start on the embankment (front
+/// wheel at 25 m, bridge from 45 m), where the static start settles, is outside; and at
+/// 100 m/s it still leaves 0.1 s of the span's free vibration after the last wheel.
+pub const DEFAULT_APPROACH_M: f64 = 10.0;
+
+fn default_approach_m() -> f64 {
+    DEFAULT_APPROACH_M
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Observation {
     /// Rail observation point (m along the track); the track midpoint by default.
@@ -16,4 +51,29 @@ pub struct Observation {
     /// peak columns take the worst point; each point also gets columns of its own.
     #[serde(default)]
     pub extra_bridge_points_m: Vec<f64>,
+    /// Which part of the run the peaks come from; the bridge passage by default.
+    #[serde(default)]
+    pub peak_window: PeakWindow,
+    /// Track before the first and after the last bridge end that the passage window
+    /// takes in (m), >= 0.
+    #[serde(default = "default_approach_m")]
+    pub approach_m: f64,
+}
+
+impl Default for Observation {
+    fn default() -> Self {
+        Self {
+            rail_point_m: None,
+            bridge_point_m: None,
+            extra_bridge_points_m: vec![],
+            peak_window: PeakWindow::default(),
+            approach_m: DEFAULT_APPROACH_M,
+        }
+    }
+}
+
+impl Observation {
+    pub(crate) fn validate(&self) -> Result<(), ModelError> {
+        crate::error::require_non_negative("observation.approach_m", self.approach_m)
+    }
 }

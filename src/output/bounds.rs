@@ -1,24 +1,65 @@
 //! Bounds on peak columns, checked on a table (a fresh run or a Parquet file read back).
+//!
+//! A bound passes only on a value that is there and inside it. In a row whose case ran
+//! (`status = ok`), a bounded column that is null, NaN or absent is a violation: a check
+//! that cannot be made has not been passed. A table without rows fails every bound.
+//! Failed rows are not checked here: they fail the run on their own (exit 1).
 
-use super::table::PeakTable;
+use super::table::{PeakTable, STATUS_OK};
 use crate::study::Bound;
 
-/// One case outside one bound.
+/// How one case is outside one bound.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Breach {
+    /// The value is above the bound's `max`.
+    Above { value: f64, limit: f64 },
+    /// The value is below the bound's `min`.
+    Below { value: f64, limit: f64 },
+    /// There is no value to check, and why.
+    Missing { why: String },
+}
+
+/// One case (or the whole table) outside one bound.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Violation {
-    pub case: String,
+    /// The case's label; `None` for a table without rows.
+    pub case: Option<String>,
+    /// Index of the bound in the study's list.
+    pub bound: usize,
     pub column: String,
-    pub value: f64,
-    /// "max" or "min"
-    pub side: &'static str,
-    pub limit: f64,
+    pub breach: Breach,
     pub clause: Option<String>,
+}
+
+impl Violation {
+    /// The offending value, if there is one.
+    pub fn value(&self) -> Option<f64> {
+        match self.breach {
+            Breach::Above { value, .. } | Breach::Below { value, .. } => Some(value),
+            Breach::Missing { .. } => None,
+        }
+    }
+
+    /// How far outside the bound the value is (infinite for a missing value).
+    pub fn excess(&self) -> f64 {
+        match self.breach {
+            Breach::Above { value, limit } => value - limit,
+            Breach::Below { value, limit } => limit - value,
+            Breach::Missing { .. } => f64::INFINITY,
+        }
+    }
 }
 
 impl std::fmt::Display for Violation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let op = if self.side == "max" { ">" } else { "<" };
-        write!(f, "case {}: {} = {} {op} {} = {}", self.case, self.column, self.value, self.side, self.limit)?;
+        if let Some(case) = &self.case {
+            write!(f, "case {case}: ")?;
+        }
+        match &self.breach {
+            Breach::Above { value, limit } => write!(f, "{} = {value} > max = {limit}", self.column)?,
+            Breach::Below { value, limit } => write!(f, "{} = {value} < min = {limit}", self.column)?,
+            Breach::Missing { why } => write!(f, "{} cannot be checked: {why}", self.column)?,
+        }
         if let Some(c) = &self.clause {
             write!(f, " ({c})")?;
         }
@@ -26,41 +67,66 @@ impl std::fmt::Display for Violation {
     }
 }
 
-/// A bound names a column the table does not have.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the table has no column `{0}` to check")]
-pub struct MissingColumn(pub String);
-
-/// Every violation, case by case in table order, bounds in file order. Rows without a
-/// value (failed cases) are not checked here: they fail the run on their own.
-pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Result<Vec<Violation>, MissingColumn> {
+/// Every violation, case by case in table order, bounds in file order.
+pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
     let labels = table.case_labels();
+    let status = table.texts("status");
     let mut out = vec![];
+    if table.n_rows() == 0 {
+        for (k, b) in bounds.iter().enumerate() {
+            out.push(Violation {
+                case: None,
+                bound: k,
+                column: b.column.clone(),
+                breach: Breach::Missing { why: "the table has no rows".into() },
+                clause: b.clause.clone(),
+            });
+        }
+        return out;
+    }
     for row in 0..table.n_rows() {
-        for b in bounds {
-            let values = table.numbers(&b.column).ok_or_else(|| MissingColumn(b.column.clone()))?;
-            let Some(v) = values[row] else { continue };
-            let mut push = |side, limit| {
+        let ran = status.is_none_or(|s| s[row].as_deref() == Some(STATUS_OK));
+        if !ran {
+            continue;
+        }
+        for (k, b) in bounds.iter().enumerate() {
+            let value = match table.column(&b.column) {
+                None => Err(format!("the table has no column `{}`", b.column)),
+                Some(super::table::ColumnData::Number(v)) => match v[row] {
+                    None => Err("the value is empty (null) in a case that ran; a response this case does not \
+                                 have (a bridge column without spans, a car body of moving forces) cannot pass \
+                                 a bound"
+                        .to_string()),
+                    Some(x) if !x.is_finite() => Err(format!("the value is {x}, not a finite number, in a case that ran")),
+                    Some(x) => Ok(x),
+                },
+                Some(_) => Err(format!("`{}` is not a numeric column", b.column)),
+            };
+            let mut push = |breach| {
                 out.push(Violation {
-                    case: labels[row].clone(),
+                    case: Some(labels[row].clone()),
+                    bound: k,
                     column: b.column.clone(),
-                    value: v,
-                    side,
-                    limit,
+                    breach,
                     clause: b.clause.clone(),
                 })
             };
-            if let Some(hi) = b.max
-                && v > hi
-            {
-                push("max", hi);
-            }
-            if let Some(lo) = b.min
-                && v < lo
-            {
-                push("min", lo);
+            match value {
+                Err(why) => push(Breach::Missing { why }),
+                Ok(v) => {
+                    if let Some(hi) = b.max
+                        && v > hi
+                    {
+                        push(Breach::Above { value: v, limit: hi });
+                    }
+                    if let Some(lo) = b.min
+                        && v < lo
+                    {
+                        push(Breach::Below { value: v, limit: lo });
+                    }
+                }
             }
         }
     }
-    Ok(out)
+    out
 }

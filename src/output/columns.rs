@@ -11,6 +11,31 @@ pub struct PeakColumn {
     pub time: fn(&CasePeaks) -> f64,
     /// What the column means, for summaries.
     pub label: &'static str,
+    /// What a case must have for the column to hold a value.
+    pub needs: Needs,
+}
+
+/// What part of the model a peak column reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    /// Every case has it.
+    Nothing,
+    /// A bridge span (and so a bridge observation point).
+    Bridge,
+    /// A vehicle with a car body (not moving forces).
+    CarBody,
+}
+
+impl Needs {
+    /// Whether `case` gives the column a value; if not, why not.
+    pub fn check(self, case: &crate::model::Case) -> Result<(), &'static str> {
+        match self {
+            Needs::Nothing => Ok(()),
+            Needs::Bridge if case.layout.spans.is_empty() => Err("the case has no bridge span (layout.spans is empty)"),
+            Needs::CarBody if !case.has_car_body() => Err("the case's vehicles are moving forces, without a car body"),
+            _ => Ok(()),
+        }
+    }
 }
 
 fn t_max(e: Option<super::Extremes>) -> f64 {
@@ -27,72 +52,98 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         value: |p| p.car_body_disp_mm(),
         time: |p| t_max(p.car_body_disp_train()),
         label: "Car body displacement (mm)",
+        needs: Needs::CarBody,
     },
     PeakColumn {
         name: "car_body_acc_ms2",
         value: |p| p.car_body_acc_ms2(),
         time: |p| t_abs(p.car_body_acc_train()),
         label: "Car body acceleration (m/s²)",
+        needs: Needs::CarBody,
     },
     PeakColumn {
         name: "rail_disp_mm",
         value: |p| p.rail_disp_mm(),
         time: |p| p.rail_disp.t_max_s,
         label: "Rail displacement (mm)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "rail_acc_ms2",
         value: |p| p.rail_acc_ms2(),
         time: |p| p.rail_acc.abs_max().1,
         label: "Rail acceleration (m/s²)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "bridge_disp_mm",
         value: |p| p.bridge_disp_mm(),
         time: |p| t_max(p.bridge_disp_all()),
         label: "Bridge displacement, worst observation point (mm)",
+        needs: Needs::Bridge,
     },
     PeakColumn {
         name: "bridge_acc_ms2",
         value: |p| p.bridge_acc_ms2(),
         time: |p| t_abs(p.bridge_acc_all()),
         label: "Bridge acceleration, worst observation point (m/s²)",
+        needs: Needs::Bridge,
+    },
+    PeakColumn {
+        name: "bridge_acc_en_ms2",
+        value: |p| p.bridge_acc_en_ms2(),
+        time: |p| t_abs(p.bridge_acc_en_all()),
+        label: "Bridge acceleration in the EN 1990 A2 band, worst observation point (m/s²)",
+        needs: Needs::Bridge,
     },
     PeakColumn {
         name: "contact_front_max_kn",
         value: |p| p.contact_front().max / 1e3,
         time: |p| p.contact_front().t_max_s,
         label: "Contact force front wheel, max (kN)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "contact_front_min_kn",
         value: |p| p.contact_front().min / 1e3,
         time: |p| p.contact_front().t_min_s,
         label: "Contact force front wheel, min (kN)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "contact_rear_max_kn",
         value: |p| p.contact_rear().max / 1e3,
         time: |p| p.contact_rear().t_max_s,
         label: "Contact force rear wheel, max (kN)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "contact_rear_min_kn",
         value: |p| p.contact_rear().min / 1e3,
         time: |p| p.contact_rear().t_min_s,
         label: "Contact force rear wheel, min (kN)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "unloading_ratio",
         value: |p| p.unloading_ratio(),
-        time: |_| f64::NAN,
+        time: |p| p.unloading_ratio_t_s(),
         label: "Unloading ratio, worst wheel",
+        needs: Needs::Nothing,
+    },
+    PeakColumn {
+        name: "contact_loss_s",
+        value: |p| p.contact_loss_s,
+        time: |p| p.first_contact_loss.map_or(f64::NAN, |l| l.t_s),
+        label: "Time with a wheel in tension, whole run (s)",
+        needs: Needs::Nothing,
     },
     PeakColumn {
         name: "wheel_load_front_max_kn",
         value: |p| p.wheel_load_front().max / 1e3,
         time: |p| p.wheel_load_front().t_max_s,
         label: "Wheel load front wheel (static + suspension), max (kN)",
+        needs: Needs::Nothing,
     },
 ];
 

@@ -15,4 +15,4 @@ pub mod plot;
 pub mod summary;
 pub mod table;
 
-pub use peaks::{CasePeaks, Extremes, Histories, PeakLayout};
+pub use peaks::{CasePeaks, ContactLoss, Extremes, Histories, PeakLayout, PeakRecorder};

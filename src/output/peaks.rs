@@ -1,7 +1,10 @@
 //! Per-case signals reduced to their extremes as the run goes, and optional histories.
 //!
 //! Peak definitions (DESIGN.md section 3): displacement = largest downward value;
-//! acceleration = largest absolute value; contact force = largest and smallest.
+//! acceleration = largest absolute value; contact force = largest and smallest. Every
+//! extreme is taken inside the case's peak window (`observation.peak_window`, the bridge
+//! passage by default) and carries its time; the time in contact loss is counted over the
+//! whole run, since a wheel in tension anywhere leaves the rigid-contact model behind.
 
 use serde::{Deserialize, Serialize};
 
@@ -53,10 +56,13 @@ pub struct CasePeaks {
     /// Rail at the observation point.
     pub rail_disp: Extremes,
     pub rail_acc: Extremes,
-    /// Bridge at the observation point.
     /// Bridge at each observation point (the main point first).
     pub bridge_disp: Vec<Extremes>,
     pub bridge_acc: Vec<Extremes>,
+    /// Bridge acceleration in the band of the EN 1990 A2 deck check, at each observation
+    /// point (see [`crate::signal`] and [`crate::model::case::acceleration_band`]).
+    #[serde(default)]
+    pub bridge_acc_en: Vec<Extremes>,
     /// Contact force of each wheel, front to rear (N, on the rail, down).
     pub contact: Vec<Extremes>,
     /// Static load + suspension force of each wheel (N): the contact force without the
@@ -67,6 +73,37 @@ pub struct CasePeaks {
     /// Front wheel of the front bogie and rear wheel of the rear bogie of each vehicle.
     pub front_wheels: Vec<usize>,
     pub rear_wheels: Vec<usize>,
+    /// Total time during which some wheel's contact force was below zero (s), over the
+    /// whole run: past the first instant of tension the rigid-contact model no longer
+    /// holds.
+    #[serde(default, with = "super::json_float")]
+    pub contact_loss_s: f64,
+    /// Where contact was first lost.
+    #[serde(default)]
+    pub first_contact_loss: Option<ContactLoss>,
+    /// Times of the first and the last sample inside the peak window (s); NaN if no
+    /// sample fell inside.
+    #[serde(default = "nan", with = "super::json_float")]
+    pub window_start_s: f64,
+    #[serde(default = "nan", with = "super::json_float")]
+    pub window_end_s: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+/// The first instant a wheel's contact force went below zero.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ContactLoss {
+    /// Time (s), interpolated between the two samples around the zero crossing.
+    #[serde(with = "super::json_float")]
+    pub t_s: f64,
+    /// Position of that wheel along the track (m).
+    #[serde(with = "super::json_float")]
+    pub x_m: f64,
+    /// Which wheel, 0 = the front wheel of the train.
+    pub wheel: usize,
 }
 
 /// Where the signals of a case come from: the train's layout.
@@ -79,10 +116,19 @@ pub struct PeakLayout {
     pub static_wheel_load_n: Vec<f64>,
     pub front_wheels: Vec<usize>,
     pub rear_wheels: Vec<usize>,
+    /// Each wheel's position ahead of the front wheel (m, <= 0), front to rear.
+    pub wheel_offsets_m: Vec<f64>,
+    /// Front-wheel positions between which peaks are taken (m), see
+    /// [`crate::model::Case::peak_window_front_m`].
+    pub window_front_m: (f64, f64),
+    /// The EN 1990 A2 band of the beam under each bridge observation point.
+    pub bridge_bands: Vec<crate::signal::Band>,
+    /// Time between samples (s).
+    pub time_step_s: f64,
 }
 
 impl CasePeaks {
-    pub fn new(layout: PeakLayout) -> Self {
+    fn new(layout: &PeakLayout) -> Self {
         Self {
             car_body_disp: vec![Extremes::default(); layout.n_car_bodies],
             car_body_acc: vec![Extremes::default(); layout.n_car_bodies],
@@ -90,11 +136,16 @@ impl CasePeaks {
             rail_acc: Extremes::default(),
             bridge_disp: vec![Extremes::default(); layout.n_bridge_points],
             bridge_acc: vec![Extremes::default(); layout.n_bridge_points],
+            bridge_acc_en: vec![Extremes::default(); layout.n_bridge_points],
             contact: vec![Extremes::default(); layout.n_wheels],
             wheel_load: vec![Extremes::default(); layout.n_wheels],
-            static_wheel_load_n: layout.static_wheel_load_n,
-            front_wheels: layout.front_wheels,
-            rear_wheels: layout.rear_wheels,
+            static_wheel_load_n: layout.static_wheel_load_n.clone(),
+            front_wheels: layout.front_wheels.clone(),
+            rear_wheels: layout.rear_wheels.clone(),
+            contact_loss_s: 0.0,
+            first_contact_loss: None,
+            window_start_s: f64::NAN,
+            window_end_s: f64::NAN,
         }
     }
 
@@ -162,13 +213,39 @@ impl CasePeaks {
     pub fn wheel_load_front(&self) -> Extremes {
         Self::joined(&self.wheel_load, &self.front_wheels)
     }
-    /// `(P₀ - P_min) / P₀`, worst wheel.
-    pub fn unloading_ratio(&self) -> f64 {
+    /// Largest EN-band bridge acceleration over the observation points (m/s²).
+    pub fn bridge_acc_en_ms2(&self) -> f64 {
+        self.bridge_acc_en_all().map_or(f64::NAN, |e| e.abs_max().0)
+    }
+    pub fn bridge_acc_en_all(&self) -> Option<Extremes> {
+        Self::all_of(&self.bridge_acc_en)
+    }
+    /// What a row says when a wheel went into tension: where and when, and that what
+    /// follows is outside the rigid-contact model.
+    pub fn contact_loss_note(&self) -> Option<String> {
+        let l = self.first_contact_loss?;
+        Some(format!(
+            "contact lost (wheel {} in tension) at t = {:.4} s, x = {:.3} m, {:.4} s in all: the rigid-contact model \
+             does not hold from there on, and the later peaks are outside its validity",
+            l.wheel, l.t_s, l.x_m, self.contact_loss_s
+        ))
+    }
+
+    /// `(P₀ - P_min) / P₀` of the worst wheel, and the time of that minimum.
+    fn worst_unloading(&self) -> (f64, f64) {
         self.contact
             .iter()
             .zip(&self.static_wheel_load_n)
-            .map(|(e, p0)| (p0 - e.min) / p0)
-            .fold(f64::NEG_INFINITY, f64::max)
+            .map(|(e, p0)| ((p0 - e.min) / p0, e.t_min_s))
+            .fold((f64::NEG_INFINITY, f64::NAN), |a, b| if b.0 > a.0 { b } else { a })
+    }
+    /// `(P₀ - P_min) / P₀`, worst wheel.
+    pub fn unloading_ratio(&self) -> f64 {
+        self.worst_unloading().0
+    }
+    /// Time of the worst wheel's smallest contact force (s).
+    pub fn unloading_ratio_t_s(&self) -> f64 {
+        self.worst_unloading().1
     }
 }
 
@@ -205,8 +282,111 @@ pub struct Sample<'a> {
     pub wheel_load_n: &'a [f64],
 }
 
-impl CasePeaks {
+/// Reduces a case's samples to its [`CasePeaks`] as the run goes: the extremes inside
+/// the peak window, the time in contact loss over the whole run, and, at the end, the
+/// EN-band bridge acceleration (which needs the whole history to filter).
+pub struct PeakRecorder {
+    peaks: CasePeaks,
+    layout: PeakLayout,
+    /// Time, front-wheel position and contact forces of the previous sample.
+    previous: Option<(f64, f64)>,
+    previous_contact_n: Vec<f64>,
+    /// Bridge acceleration at each point, every sample of the run.
+    bridge_acc_ms2: Vec<Vec<f64>>,
+    in_window: Vec<bool>,
+    times_s: Vec<f64>,
+}
+
+impl PeakRecorder {
+    pub fn new(layout: PeakLayout) -> Self {
+        Self {
+            peaks: CasePeaks::new(&layout),
+            previous: None,
+            previous_contact_n: vec![0.0; layout.n_wheels],
+            bridge_acc_ms2: vec![vec![]; layout.n_bridge_points],
+            in_window: vec![],
+            times_s: vec![],
+            layout,
+        }
+    }
+
     pub fn record(&mut self, s: &Sample) {
+        self.contact_loss(s);
+        let (from, to) = self.layout.window_front_m;
+        let inside = s.front_wheel_m >= from && s.front_wheel_m <= to;
+        for (h, &(_, a)) in self.bridge_acc_ms2.iter_mut().zip(s.bridge) {
+            h.push(a);
+        }
+        self.in_window.push(inside);
+        self.times_s.push(s.t_s);
+        if inside {
+            if self.peaks.window_start_s.is_nan() {
+                self.peaks.window_start_s = s.t_s;
+            }
+            self.peaks.window_end_s = s.t_s;
+            self.peaks.record(s);
+        }
+    }
+
+    /// Adds the time between the previous sample and this one during which some wheel
+    /// was in tension, each force taken as linear between the samples (the longest such
+    /// stretch of any one wheel; exact when one wheel is in tension at a time).
+    fn contact_loss(&mut self, s: &Sample) {
+        let first = match self.previous {
+            None => s.contact_n.iter().position(|&p| p < 0.0).map(|j| (s.t_s, s.front_wheel_m, j)),
+            Some((t0, x0)) => {
+                let dt = s.t_s - t0;
+                let mut longest: f64 = 0.0;
+                let mut earliest: Option<(f64, usize)> = None;
+                for (j, (&p0, &p1)) in self.previous_contact_n.iter().zip(s.contact_n).enumerate() {
+                    let (negative, start) = match (p0 < 0.0, p1 < 0.0) {
+                        (false, false) => continue,
+                        (true, true) => (1.0, 0.0),
+                        (true, false) => (p0 / (p0 - p1), 0.0),
+                        (false, true) => {
+                            let zero = p0 / (p0 - p1);
+                            (1.0 - zero, zero)
+                        }
+                    };
+                    longest = longest.max(negative);
+                    if earliest.is_none_or(|(e, _)| start < e) {
+                        earliest = Some((start, j));
+                    }
+                }
+                self.peaks.contact_loss_s += longest * dt;
+                earliest.map(|(f, j)| (t0 + f * dt, x0 + f * (s.front_wheel_m - x0), j))
+            }
+        };
+        if self.peaks.first_contact_loss.is_none()
+            && let Some((t_s, front_m, wheel)) = first
+        {
+            let x_m = front_m + self.layout.wheel_offsets_m.get(wheel).copied().unwrap_or(0.0);
+            self.peaks.first_contact_loss = Some(ContactLoss { t_s, x_m, wheel });
+        }
+        self.previous = Some((s.t_s, s.front_wheel_m));
+        self.previous_contact_n.copy_from_slice(s.contact_n);
+    }
+
+    /// The peaks, with the EN-band bridge acceleration filtered from the whole history
+    /// and its extremes taken inside the window.
+    pub fn finish(mut self) -> CasePeaks {
+        for ((history, band), extremes) in
+            self.bridge_acc_ms2.iter().zip(&self.layout.bridge_bands).zip(&mut self.peaks.bridge_acc_en)
+        {
+            let filtered = crate::signal::low_pass_zero_phase(history, self.layout.time_step_s, *band);
+            for ((&a, &t), &inside) in filtered.iter().zip(&self.times_s).zip(&self.in_window) {
+                if inside {
+                    extremes.update(t, a);
+                }
+            }
+        }
+        self.peaks
+    }
+}
+
+impl CasePeaks {
+    /// Takes one sample into the extremes.
+    fn record(&mut self, s: &Sample) {
         for ((&(d, a), ed), ea) in s.car_body.iter().zip(&mut self.car_body_disp).zip(&mut self.car_body_acc) {
             ed.update(s.t_s, d);
             ea.update(s.t_s, a);

@@ -6,6 +6,10 @@ use super::table::PeakTable;
 use crate::study::Bound;
 use std::fmt::Write;
 
+/// Columns of the table holding each case's peak window (s).
+pub const WINDOW_START: &str = "peak_window_start_s";
+pub const WINDOW_END: &str = "peak_window_end_s";
+
 /// Up to this many cases, the summary shows every case as a column.
 pub const TABLE_LAYOUT_MAX_CASES: usize = 8;
 
@@ -15,6 +19,38 @@ pub struct SummaryHeader<'a> {
     pub description: Option<&'a str>,
     pub wall_s: f64,
     pub threads: usize,
+    /// Which part of each run the peaks come from, in words.
+    pub peak_window: &'a str,
+    /// `(I, N)` when the table is shard I of N of the study.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// The peak windows of `cases` in words: one sentence if all cases share it.
+pub fn peak_window_words(cases: &[crate::model::Case]) -> String {
+    use crate::model::observation::PeakWindow;
+    let mut kinds: Vec<(PeakWindow, u64)> = cases
+        .iter()
+        .map(|c| (c.observation.peak_window, if c.observation.peak_window == PeakWindow::Passage { c.observation.approach_m.to_bits() } else { 0 }))
+        .collect();
+    kinds.sort_by_key(|(w, a)| (w.name(), *a));
+    kinds.dedup();
+    let words = |(w, a): (PeakWindow, u64)| match w {
+        PeakWindow::Passage => format!(
+            "the bridge passage, from when the first wheel is {} m before the first bridge end until the last wheel \
+             is {} m past the last one (observation.peak_window = \"passage\", observation.approach_m = {})",
+            f64::from_bits(a),
+            f64::from_bits(a),
+            f64::from_bits(a)
+        ),
+        PeakWindow::WholeRun => "the whole run (observation.peak_window = \"whole_run\")".to_string(),
+    };
+    match kinds.as_slice() {
+        [one] => format!("Peaks are taken over {}.", words(*one)),
+        _ => format!(
+            "Peaks are taken over each case's window: {}.",
+            kinds.iter().map(|k| words(*k)).collect::<Vec<_>>().join("; or ")
+        ),
+    }
 }
 
 fn fmt(v: Option<f64>) -> String {
@@ -31,14 +67,24 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
     if let Some(d) = head.description {
         let _ = writeln!(s, "{d}\n");
     }
+    if let Some((i, k)) = head.shard {
+        let _ = writeln!(
+            s,
+            "**This is shard {i}/{k} of the study, not the whole study**: {n} of its cases. Merge the shards \
+             with `vtb merge DIR... --out DIR` for the study's table and verdict.\n"
+        );
+    }
     let _ = writeln!(
         s,
         "{n} cases, {} failed, in {:.1} s on {} threads. Each case starts from the static equilibrium of the \
          vehicle standing on the track (no start-up transient). Peaks: displacement = largest downward value, \
-         acceleration = largest absolute value.\n",
+         acceleration = largest absolute value. {} The time with a wheel in tension (`contact_loss_s`) is counted \
+         over the whole run. `bridge_acc_en_ms2` is the deck acceleration with the content above the EN 1990 A2 \
+         band removed (A2.4.4.2.1: max(30 Hz, 1.5 n0, n3), the mode at the cut-off kept; zero-phase).\n",
         failed.len(),
         head.wall_s,
-        head.threads
+        head.threads,
+        head.peak_window
     );
     if n <= TABLE_LAYOUT_MAX_CASES {
         let _ = writeln!(s, "| response | {} |", labels.join(" | "));
@@ -48,6 +94,14 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
             let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i).copied().flatten())).collect();
             let _ = writeln!(s, "| {} | {} |", col.label, cells.join(" | "));
         }
+        let (from, to) = (table.numbers(WINDOW_START).unwrap_or(&[]), table.numbers(WINDOW_END).unwrap_or(&[]));
+        let cells: Vec<String> = (0..n)
+            .map(|i| match (from.get(i).copied().flatten(), to.get(i).copied().flatten()) {
+                (Some(a), Some(b)) => format!("{a:.3}-{b:.3}"),
+                _ => "-".into(),
+            })
+            .collect();
+        let _ = writeln!(s, "| Peak window (s) | {} |", cells.join(" | "));
     } else {
         let _ = writeln!(s, "| response | largest | case | smallest | case |\n|---|---|---|---|---|");
         for col in PEAK_COLUMNS {
@@ -77,13 +131,15 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
     }
     if !bounds.is_empty() {
         let _ = writeln!(s, "\n## Bounds\n\n| column | bound | clause | violations | worst |\n|---|---|---|---|---|");
-        for b in bounds {
-            let mine: Vec<&Violation> =
-                violations.iter().filter(|v| v.column == b.column && b.clause == v.clause).collect();
-            let worst = mine
-                .iter()
-                .max_by(|a, c| (a.value - a.limit).abs().total_cmp(&(c.value - c.limit).abs()))
-                .map_or("-".into(), |v| format!("{:.4} (case {})", v.value, v.case));
+        for (k, b) in bounds.iter().enumerate() {
+            let mine: Vec<&Violation> = violations.iter().filter(|v| v.bound == k).collect();
+            let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).map_or("-".into(), |v| {
+                let case = v.case.as_deref().map_or(String::new(), |c| format!(" (case {c})"));
+                match v.value() {
+                    Some(x) => format!("{x:.4}{case}"),
+                    None => format!("no value{case}"),
+                }
+            });
             let range = match (b.min, b.max) {
                 (Some(lo), Some(hi)) => format!("{lo} to {hi}"),
                 (Some(lo), None) => format!(">= {lo}"),

@@ -79,8 +79,13 @@ impl PeakTable {
                 peaks.iter().map(|p| p.and_then(|p| p.bridge_disp.get(k)).and_then(|e| finite(e.max * 1e3))).collect();
             let acc: Vec<Option<f64>> =
                 peaks.iter().map(|p| p.and_then(|p| p.bridge_acc.get(k)).and_then(|e| finite(e.abs_max().0))).collect();
+            let acc_en: Vec<Option<f64>> = peaks
+                .iter()
+                .map(|p| p.and_then(|p| p.bridge_acc_en.get(k)).and_then(|e| finite(e.abs_max().0)))
+                .collect();
             columns.push((format!("bridge_p{k}_disp_mm"), ColumnData::Number(disp)));
             columns.push((format!("bridge_p{k}_acc_ms2"), ColumnData::Number(acc)));
+            columns.push((format!("bridge_p{k}_acc_en_ms2"), ColumnData::Number(acc_en)));
         }
         // Per vehicle of a train: car body and the extremes over its wheels.
         let n_vehicles = peaks.iter().flatten().map(|p| p.front_wheels.len()).max().unwrap_or(0);
@@ -114,8 +119,9 @@ impl PeakTable {
         let status_message: Vec<(String, String)> = cases
             .iter()
             .map(|c| match outcomes.iter().find(|o| o.index == c.index).map(|o| &o.result) {
-                Some(Ok(_)) => {
-                    let texts: Vec<String> = c.warnings.iter().map(|w| w.to_string()).collect();
+                Some(Ok(peaks)) => {
+                    let mut texts: Vec<String> = peaks.contact_loss_note().into_iter().collect();
+                    texts.extend(c.warnings.iter().map(|w| w.to_string()));
                     (STATUS_OK.into(), texts.join("; "))
                 }
                 Some(Err(e)) => (STATUS_FAILED.into(), e.clone()),
@@ -131,6 +137,12 @@ impl PeakTable {
                 format!("{}_t_s", col.name),
                 ColumnData::Number(peaks.iter().map(|p| p.and_then(|p| finite((col.time)(p)))).collect()),
             ));
+        }
+        for (name, time) in [
+            (super::summary::WINDOW_START, (|p: &crate::output::CasePeaks| p.window_start_s) as fn(&_) -> f64),
+            (super::summary::WINDOW_END, |p| p.window_end_s),
+        ] {
+            columns.push((name.into(), ColumnData::Number(peaks.iter().map(|p| p.and_then(|p| finite(time(p)))).collect())));
         }
         Self { columns }
     }

@@ -7,7 +7,7 @@ use crate::error::{CaseError, SolveError};
 use crate::fe::{Layer, TrackBridge, hermite::shape_values};
 use crate::linalg::{SkylineLdlt, mul_add_two};
 use crate::model::{Case, Warning, run::InitialState};
-use crate::output::{CasePeaks, Histories, PeakLayout, peaks::Sample};
+use crate::output::{CasePeaks, Histories, PeakLayout, PeakRecorder, peaks::Sample};
 use crate::vehicle::RigidVehicle;
 use nalgebra::DMatrix;
 
@@ -66,6 +66,8 @@ pub struct PreparedCase<'a> {
     vehicle_stiffness: DMatrix<f64>,
     rail_probe: Probe,
     bridge_probes: Vec<Probe>,
+    /// The EN 1990 A2 deck-acceleration band of the beam under each bridge probe.
+    bridge_bands: Vec<crate::signal::Band>,
     pub warnings: Vec<Warning>,
 }
 
@@ -118,6 +120,16 @@ impl<'a> PreparedCase<'a> {
                 probe(Layer::Bridge(k), e, xi)
             })
             .collect();
+        let beams = case.layout.beams();
+        let bridge_bands = case
+            .bridge_points_m()
+            .into_iter()
+            .map(|x| {
+                let k = case.layout.span_at(x).expect("validated bridge point");
+                let beam = beams.iter().find(|b| b.contains(&k)).expect("every span is on a beam");
+                crate::model::case::acceleration_band(&case.layout.spans[beam.clone()])
+            })
+            .collect();
         Ok(Self {
             case,
             vehicle_mass: vehicle.mass_matrix(),
@@ -130,6 +142,7 @@ impl<'a> PreparedCase<'a> {
             factor,
             rail_probe,
             bridge_probes,
+            bridge_bands,
             warnings,
         })
     }
@@ -146,15 +159,46 @@ impl<'a> PreparedCase<'a> {
         (run.duration_s(end - start) / self.case.time_step_s(&self.vehicle) - 1e-9).ceil().max(1.0) as usize
     }
 
-    fn wheels_at(&self, front_m: f64, out: &mut [WheelAtStep]) {
-        let mesh = &self.track.mesh;
+    /// Where each wheel is with the front wheel at `front_m`, and, at `(t_s, dt_s)` of the
+    /// run, the acceleration the profile imposes on it (none for a static solve).
+    ///
+    /// The imposed acceleration `r̈ = d²r/dt² = v² r'' + a r'` of a wheel at `x(t)` is not
+    /// sampled at `t` but taken from the step means of `r̈` around `t`, which follow
+    /// exactly from the continuous `ṙ = v r'`:
+    /// ```text
+    /// m(τ) = (ṙ(t + τ/2) - ṙ(t - τ/2)) / τ            mean of r̈ over a window τ wide
+    /// r̈(t) ≈ (4 m(Δt) - m(2Δt)) / 3                   (Richardson: the h² terms cancel)
+    /// ```
+    /// Why: a cosine dip's curvature jumps at its two ends. A sample sees a jump or not
+    /// depending on whether an end falls just before or just after a step, so moving the
+    /// dip by a micrometre changed one step's wheel inertia force by tens of kN and the
+    /// deck acceleration by up to a third. `m(τ)` depends on `r'` alone, which is
+    /// continuous, so the excitation now moves continuously with the dip; its weights
+    /// sum to one, so the profile's velocity change over the run is imposed exactly; and
+    /// where `r` is smooth it equals the sample up to `O(Δt⁴)` (the plain step mean `m(Δt)`
+    /// would lose `(k v Δt)²/24` of a wavenumber `k`: 2.6 % for a 1 m dip at the speed
+    /// sweep's half-element steps).
+    fn wheels_at(&self, front_m: f64, imposed_at: Option<(f64, f64)>, out: &mut [WheelAtStep]) {
+        let (mesh, run) = (&self.track.mesh, &self.case.run);
+        let irr = &self.case.irregularities;
+        let (x_start, _) = self.case.front_wheel_travel_m(&self.vehicle);
         for (w, c) in out.iter_mut().zip(&self.wheels) {
-            let x = front_m + c.offset_from_front_m;
-            let (e, xi) = mesh.locate(x);
+            let off = c.offset_from_front_m;
+            let (e, xi) = mesh.locate(front_m + off);
+            let imposed_acc_ms2 = imposed_at.map_or(0.0, |(t, dt)| {
+                // Before the start the vehicle stands still where it starts.
+                let rate = |t: f64| {
+                    let t = t.max(0.0);
+                    run.speed_at(t) * irr.profile_at(x_start + run.distance_at(t) + off).slope
+                };
+                let mean = |tau: f64| (rate(t + 0.5 * tau) - rate(t - 0.5 * tau)) / tau;
+                (4.0 * mean(dt) - mean(2.0 * dt)) / 3.0
+            });
             *w = WheelAtStep {
                 dofs: self.track.dofs.rail_element(e),
                 shape: shape_values(mesh.element_length_m(e), xi),
-                profile: self.case.irregularities.profile_at(x),
+                profile: irr.profile_at(front_m + off),
+                imposed_acc_ms2,
             };
         }
     }
@@ -165,7 +209,7 @@ impl<'a> PreparedCase<'a> {
         let (n, n_w, n_u) = (self.track.dofs.len(), self.wheels.len(), self.vehicle.n_dofs());
         let factor = SkylineLdlt::factor(&self.track.stiffness)?;
         let mut wheels = vec![dummy_wheel(); n_w];
-        self.wheels_at(front_m, &mut wheels);
+        self.wheels_at(front_m, None, &mut wheels);
         let zeros_n = vec![0.0; n];
         let zeros_u = vec![0.0; n_u];
         let (mut q, mut u, mut p, mut inertia) = (vec![0.0; n], vec![0.0; n_u], vec![0.0; n_w], vec![0.0; n_w]);
@@ -250,13 +294,17 @@ impl<'a> PreparedCase<'a> {
         let static_loads: Vec<f64> = self.wheels.iter().map(|w| w.static_load_n).collect();
         let members = &self.vehicle.members;
         let cars: Vec<usize> = members.iter().filter_map(|m| m.car_body.map(|b| self.vehicle.dofs.body(b).0)).collect();
-        let mut peaks = CasePeaks::new(PeakLayout {
+        let mut peaks = PeakRecorder::new(PeakLayout {
             n_wheels: n_w,
             n_car_bodies: cars.len(),
             n_bridge_points: self.bridge_probes.len(),
             static_wheel_load_n: static_loads,
             front_wheels: members.iter().map(|m| m.wheels.start).collect(),
             rear_wheels: members.iter().map(|m| m.wheels.end - 1).collect(),
+            wheel_offsets_m: self.wheels.iter().map(|w| w.offset_from_front_m).collect(),
+            window_front_m: self.case.peak_window_front_m(&self.vehicle),
+            bridge_bands: self.bridge_bands.clone(),
+            time_step_s: dt,
         });
         let mut histories = options
             .record_histories
@@ -312,7 +360,7 @@ impl<'a> PreparedCase<'a> {
                     .map(|s| self.vehicle_mass[(r, s)] * ha_u[s] + self.vehicle_damping[(r, s)] * hv_u[s])
                     .sum();
             }
-            self.wheels_at(x_start + run.distance_at(t_solve), &mut wheels);
+            self.wheels_at(x_start + run.distance_at(t_solve), Some((t_solve, dt)), &mut wheels);
             let speed = run.speed_at(t_solve);
             let inputs = StepInputs {
                 a0,
@@ -348,8 +396,9 @@ impl<'a> PreparedCase<'a> {
             }
             record(t, front, &q, &qdd, &u, &udd, &contact, &wheel_load);
         }
+        drop(record);
         Ok(CaseResult {
-            peaks,
+            peaks: peaks.finish(),
             histories,
             warnings: self.warnings.clone(),
             n_steps,
@@ -360,5 +409,5 @@ impl<'a> PreparedCase<'a> {
 }
 
 fn dummy_wheel() -> WheelAtStep {
-    WheelAtStep { dofs: [0; 4], shape: shape_values(1.0, 0.0), profile: Default::default() }
+    WheelAtStep { dofs: [0; 4], shape: shape_values(1.0, 0.0), profile: Default::default(), imposed_acc_ms2: 0.0 }
 }

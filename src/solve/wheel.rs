@@ -43,6 +43,9 @@ pub struct WheelAtStep {
     pub dofs: [usize; 4],
     pub shape: ShapeValues,
     pub profile: ProfilePoint,
+    /// The profile's imposed acceleration `d²r/dt² = v² r'' + a r'` (m/s²), as its mean
+    /// over the time step (see `PreparedCase::wheels_at`).
+    pub imposed_acc_ms2: f64,
 }
 
 impl WheelAtStep {

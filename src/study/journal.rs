@@ -4,8 +4,10 @@
 //! Each run appends to a part file of its own, `OUT/progress/part-<time>-<pid>.jsonl`,
 //! one JSON line per finished case, written in one `write` call as the case ends and
 //! synced to disk at most every [`SYNC_INTERVAL`]. A line cut short by a kill does not
-//! parse and is ignored when read back, so its case simply runs again. `--resume` reads
-//! every part file of the folder; the folder is removed once the full table is written.
+//! parse and is ignored when read back, so its case simply runs again; so is a line that
+//! parses but fails its checksum. `--resume` reads every part file of the folder, and the
+//! records a finished run leaves beside its table; the part files are removed once the
+//! full table is written.
 
 use super::StudyCase;
 use super::fingerprint::case_fingerprint;
@@ -32,6 +34,10 @@ pub struct Record {
     pub solve_s: f64,
     pub peaks: Option<CasePeaks>,
     pub error: Option<String>,
+    /// FNV-1a of the record's JSON without this field: a record edited by hand (or
+    /// damaged in a way that still parses) fails it and its case is computed again.
+    #[serde(default)]
+    pub checksum: Option<String>,
 }
 
 /// The part file this run appends to.
@@ -81,37 +87,56 @@ impl Journal {
     }
 }
 
-/// What the part files of `out` hold, by case fingerprint (the last record of a case
-/// wins), and how many lines could not be read (cut short by a kill).
-pub fn read_records(out: &Path) -> std::io::Result<(HashMap<String, Record>, usize)> {
-    let dir = progress_dir(out);
+/// Whether `path` is a part file this program writes (`part-<time>-<pid>.jsonl`).
+fn is_part_file(path: &Path) -> bool {
+    path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("part-") && n.ends_with(".jsonl"))
+}
+
+/// What the part files of `out` and the record file of a finished run (`finished`, if
+/// given and present) hold, by case fingerprint (the last record of a case wins), and
+/// how many lines could not be used: cut short by a kill, or failing their checksum.
+pub fn read_records(out: &Path, finished: Option<&Path>) -> std::io::Result<(HashMap<String, Record>, usize)> {
     let mut records = HashMap::new();
-    let mut torn = 0;
-    let Ok(entries) = std::fs::read_dir(&dir) else { return Ok((records, 0)) };
-    let mut parts: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
-        .collect();
-    parts.sort();
-    for part in parts {
-        let text = std::fs::read(&part)?;
+    let mut unusable = 0;
+    let mut files: Vec<PathBuf> = finished.filter(|f| f.exists()).map(Path::to_path_buf).into_iter().collect();
+    if let Ok(entries) = std::fs::read_dir(progress_dir(out)) {
+        let mut parts: Vec<PathBuf> =
+            entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| is_part_file(p)).collect();
+        parts.sort();
+        files.extend(parts);
+    }
+    for file in files {
+        let text = std::fs::read(&file)?;
         for line in text.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
             match serde_json::from_slice::<Record>(line) {
-                Ok(r) => {
+                Ok(r) if r.verified() => {
                     records.insert(r.fingerprint.clone(), r);
                 }
-                Err(_) => torn += 1,
+                _ => unusable += 1,
             }
         }
     }
-    Ok((records, torn))
+    Ok((records, unusable))
 }
 
-/// Removes the part files of `out` (after the full table is written).
+/// Removes the part files of `out` (after the full table is written), and the folder if
+/// that leaves it empty; files this program did not write stay.
 pub fn clear(out: &Path) -> std::io::Result<()> {
-    match std::fs::remove_dir_all(progress_dir(out)) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(e),
-        _ => Ok(()),
+    let dir = progress_dir(out);
+    let entries = match std::fs::read_dir(&dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        other => other?,
+    };
+    for entry in entries {
+        let path = entry?.path();
+        if is_part_file(&path) {
+            std::fs::remove_file(&path)?;
+        }
+    }
+    match std::fs::remove_dir(&dir) {
+        // Not empty: somebody else's files are in it.
+        Err(e) if e.kind() == std::io::ErrorKind::DirectoryNotEmpty => Ok(()),
+        other => other,
     }
 }
 
@@ -122,14 +147,29 @@ impl Record {
             Ok(p) => (Some(p.clone()), None),
             Err(e) => (None, Some(e.clone())),
         };
-        Self {
+        let mut record = Self {
             case_index: case.index,
             case: case.name.clone(),
             fingerprint: case_fingerprint(case),
             solve_s: outcome.solve_s,
             peaks,
             error,
-        }
+            checksum: None,
+        };
+        record.checksum = Some(record.content_checksum());
+        record
+    }
+
+    /// FNV-1a of the record's JSON with no checksum in it.
+    fn content_checksum(&self) -> String {
+        let bare = Self { checksum: None, ..self.clone() };
+        let bytes = serde_json::to_vec(&bare).unwrap_or_default();
+        format!("{:016x}", super::fingerprint::fnv1a(&bytes))
+    }
+
+    /// Whether the record carries the checksum of its content.
+    pub fn verified(&self) -> bool {
+        self.checksum.as_deref() == Some(self.content_checksum().as_str())
     }
 
     /// The outcome this record stands for.

@@ -280,7 +280,44 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
         let at = culprit.as_deref().and_then(|key| locate_parameter(report.map, key, &file));
         report.problems.push(Problem { at, key: culprit, message });
     }
+    check_bounds_can_be_met(&file, &cases, report);
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
+}
+
+/// A bound on a column that some case cannot give a value (a bridge column without
+/// spans, a car-body column of moving forces) would fail that case after the whole run:
+/// refused before anything runs.
+fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut Report) {
+    for (i, b) in file.bounds.iter().enumerate() {
+        let Some(col) = crate::output::columns::peak_column(&b.column) else { continue };
+        let mut why = None;
+        let missing: Vec<&str> = cases
+            .iter()
+            .filter(|c| match col.needs.check(&c.case) {
+                Ok(()) => false,
+                Err(w) => {
+                    why.get_or_insert(w);
+                    true
+                }
+            })
+            .map(|c| c.name.as_str())
+            .collect();
+        if let Some(why) = why {
+            let shown: Vec<&str> = missing.iter().take(5).copied().collect();
+            let more = if missing.len() > 5 { format!(" and {} more", missing.len() - 5) } else { String::new() };
+            report.value(
+                &[Step::Key("bound"), Step::Index(i), Step::Key("column")],
+                &b.column,
+                format!(
+                    "`{}` has no value in {} of {} cases ({}{more}): {why}; a bound on it could never pass there",
+                    b.column,
+                    missing.len(),
+                    cases.len(),
+                    shown.join(", ")
+                ),
+            );
+        }
+    }
 }
 
 /// The study key to point at for an error about `parameters` (most direct first): the
