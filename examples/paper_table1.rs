@@ -1,6 +1,8 @@
 //! The paper's Table 1 beside vtb's values, as Markdown (the tables of docs/paper-table1.md).
 //!
 //! Run: `cargo run --release --example paper_table1`
+//!
+//! Peaks over the bridge passage (the default peak window), as `vtb run` reports them.
 use vtb::model::preset::{PaperType, paper_case};
 use vtb::output::CasePeaks;
 use vtb::{SimulationOptions, simulate};
@@ -77,6 +79,22 @@ fn main() {
             preset[t].unloading_ratio(),
             fine[t].contact_front().min / 1e3,
             fine[t].unloading_ratio()
+        );
+        println!(
+            "| Rear contact force, max / min (kN) | - | {:.2} / {:.2} | | {:.2} / {:.2} | |",
+            preset[t].contact_rear().max / 1e3,
+            preset[t].contact_rear().min / 1e3,
+            fine[t].contact_rear().max / 1e3,
+            fine[t].contact_rear().min / 1e3
+        );
+        println!(
+            "| Bridge midpoint acceleration, EN 1990 A2 band (m/s²) | - | {:.4} | | {:.4} | |",
+            preset[t].bridge_acc_en_ms2(),
+            fine[t].bridge_acc_en_ms2()
+        );
+        println!(
+            "| Time with a wheel in tension (s) | - | {:.4} | | {:.4} | |",
+            preset[t].contact_loss_s, fine[t].contact_loss_s
         );
     }
 }

@@ -195,7 +195,7 @@ fn a_long_history_is_thinned_for_drawing_and_keeps_its_peak() {
         title: "long".into(),
         x_label: "time [s]".into(),
         y_label: "y".into(),
-        series: vec![Series { label: "fine".into(), x: x.clone(), y: y.clone() }],
+        series: vec![Series { label: "fine".into(), x: x.clone(), y: y.clone(), peak_within: None }],
         levels: vec![],
         peak: PeakMark::Max,
         y_unit: "mm".into(),

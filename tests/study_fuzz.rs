@@ -230,7 +230,7 @@ fn mutated_study_files_never_panic() {
 fn random_study_files_never_panic() {
     let mut rng = Rng(0x0123_4567_89ab_cdef);
     let (mut ok, mut refused) = (0, 0);
-    for _ in 0..2000 {
+    for _ in 0..4000 {
         if check(&random_study(&mut rng)) {
             ok += 1;
         } else {

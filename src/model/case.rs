@@ -84,6 +84,10 @@ pub const TRAIN_FIT_PARAMETERS: [&str; 7] = [
     "layout.spans",
 ];
 
+/// Fewest elements per bridge span: below it the span's third bending mode (part of the
+/// EN 1990 A2 deck check) is not represented.
+pub const MIN_ELEMENTS_PER_SPAN: f64 = 4.0;
+
 /// Largest mesh accepted, in elements along the track.
 pub const MAX_ELEMENTS: usize = 1_000_000;
 
@@ -166,6 +170,19 @@ impl Case {
                 ),
             ));
         }
+        if let Some(shortest) = self.layout.spans.iter().map(|s| s.length_m).reduce(f64::min)
+            && self.run.element_length_m > shortest / MIN_ELEMENTS_PER_SPAN
+        {
+            return Err(ModelError::invalid(
+                "run.element_length_m",
+                self.run.element_length_m,
+                format!(
+                    "at most {} m, a {MIN_ELEMENTS_PER_SPAN:.0}th of the shortest span ({shortest} m): with fewer \
+                     elements a span cannot bend in its first three modes, which the deck checks count",
+                    shortest / MIN_ELEMENTS_PER_SPAN
+                ),
+            ));
+        }
         let vehicle = RigidVehicle::from_case(self);
         let (start, end) = self.front_wheel_travel_m(&vehicle);
         if start >= end {
@@ -180,6 +197,26 @@ impl Case {
                 ),
             });
         }
+        if let Some(x) = self.observation.rail_point_m
+            && !(0.0..=length).contains(&x)
+        {
+            return Err(ModelError::invalid("observation.rail_point_m", x, format!("on the track [0, {length}] m")));
+        }
+        if let Some(x) = self.observation.bridge_point_m
+            && self.layout.span_at(x).is_none()
+        {
+            return Err(ModelError::invalid("observation.bridge_point_m", x, "on a bridge span"));
+        }
+        for (k, &x) in self.observation.extra_bridge_points_m.iter().enumerate() {
+            if self.layout.span_at(x).is_none() {
+                return Err(ModelError::invalid(
+                    format!("observation.extra_bridge_points_m[{k}]"),
+                    x,
+                    "on a bridge span",
+                ));
+            }
+        }
+
         let observed_end = self
             .layout
             .spans
@@ -231,26 +268,6 @@ impl Case {
                 ),
             ));
         }
-        if let Some(x) = self.observation.rail_point_m
-            && !(0.0..=length).contains(&x)
-        {
-            return Err(ModelError::invalid("observation.rail_point_m", x, format!("on the track [0, {length}] m")));
-        }
-        if let Some(x) = self.observation.bridge_point_m
-            && self.layout.span_at(x).is_none()
-        {
-            return Err(ModelError::invalid("observation.bridge_point_m", x, "on a bridge span"));
-        }
-        for (k, &x) in self.observation.extra_bridge_points_m.iter().enumerate() {
-            if self.layout.span_at(x).is_none() {
-                return Err(ModelError::invalid(
-                    format!("observation.extra_bridge_points_m[{k}]"),
-                    x,
-                    "on a bridge span",
-                ));
-            }
-        }
-
         let mut warnings = vec![];
         let dt = self.run.effective_time_step_s(end - start);
         let advance = self.run.max_speed_m_per_s(end - start) * dt / self.run.element_length_m;

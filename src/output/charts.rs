@@ -146,6 +146,9 @@ pub fn history_charts(cases: &[CaseHistory]) -> Vec<(&'static str, Chart)> {
                         label: c.label.clone(),
                         x: c.histories.time_s.clone(),
                         y: y.iter().map(|v| v * s.scale).collect(),
+                        // The peak the table reports: inside the case's peak window.
+                        peak_within: Some((c.peaks.window_start_s, c.peaks.window_end_s))
+                            .filter(|(a, b)| a.is_finite() && b.is_finite()),
                     })
                 })
                 .collect();
@@ -228,7 +231,7 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
                 s.x.push(xv);
                 s.y.push(yv);
             }
-            None => series.push(Series { label, x: vec![xv], y: vec![yv] }),
+            None => series.push(Series { label, x: vec![xv], y: vec![yv], peak_within: None }),
         }
     }
     for s in &mut series {

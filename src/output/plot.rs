@@ -23,6 +23,9 @@ pub struct Series {
     pub label: String,
     pub x: Vec<f64>,
     pub y: Vec<f64>,
+    /// The x range in which the marked peak is sought (a case's peak window), all of it
+    /// when `None`.
+    pub peak_within: Option<(f64, f64)>,
 }
 
 /// Which extreme of each series to mark with a dot and its value.
@@ -194,7 +197,13 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
             ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
         }
         let mut marks: Vec<(f64, f64)> = vec![];
-        let by = |better: fn(f64, f64) -> bool| pts.iter().copied().reduce(|a, b| if better(b.1, a.1) { b } else { a });
+        let window = chart.series[i].peak_within.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        let by = |better: fn(f64, f64) -> bool| {
+            pts.iter()
+                .copied()
+                .filter(|p| p.0 >= window.0 && p.0 <= window.1)
+                .reduce(|a, b| if better(b.1, a.1) { b } else { a })
+        };
         match chart.peak {
             PeakMark::None => {}
             PeakMark::Max => marks.extend(by(|b, a| b > a)),

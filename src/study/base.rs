@@ -78,12 +78,24 @@ pub(super) fn kind(v: &Value) -> &'static str {
     }
 }
 
+/// The keys that name the variant of a tagged model enum: the integrator's `scheme`, the
+/// vehicle's `kind`.
+const VARIANT_TAGS: [&str; 2] = ["scheme", "kind"];
+
 /// Merges `over` into `into`: tables field by field, lists of tables element by element
 /// (each element starting from the preset's first), a table with index keys into the
 /// elements it names, anything else replaced. A key the
 /// model does not have, or a value of the wrong kind, is reported at its place.
 pub(super) fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report: &mut Report) {
     match (into, over) {
+        // A table naming another variant of a tagged enum (`run.integrator = { scheme =
+        // "wilson_theta" }`, `vehicle = { kind = "sprung_mass", ... }`) replaces the
+        // preset's whole: the other variant's fields do not apply to it.
+        (Value::Object(a), Value::Object(b))
+            if VARIANT_TAGS.iter().any(|t| b.get(*t).is_some_and(|v| a.get(*t).is_some_and(|w| w != v))) =>
+        {
+            *a = b.clone();
+        }
         (Value::Object(a), Value::Object(b)) => {
             for (k, v) in b {
                 path.push(Seg::Key(k.clone()));

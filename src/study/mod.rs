@@ -226,7 +226,7 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             };
             let typed: Vec<(Param, AxisValue)> =
                 assignments.iter().map(|(n, v)| (Param::parse(n), v.clone())).collect();
-            let built = params::apply(&base, &typed).map_err(|m| (m, vec![])).and_then(|c| match c.validate() {
+            let built = params::apply(&base, &typed).map_err(|e| (e.message, e.keys)).and_then(|c| match c.validate() {
                 Ok(w) => Ok((c, w)),
                 Err(e) => Err((e.to_string(), e.parameters().iter().map(|p| p.to_string()).collect())),
             });

@@ -67,6 +67,10 @@ impl IrregularityKind {
     fn has_void(self) -> bool {
         matches!(self, Self::Void | Self::DipAndVoid)
     }
+
+    fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
 }
 
 /// A settable parameter.
@@ -119,6 +123,24 @@ impl Param {
     }
 
     /// True for parameters whose values are words, not numbers.
+    /// The name as a study writes it.
+    pub fn name(&self) -> String {
+        match self {
+            Param::SpeedMs => "speed_ms",
+            Param::SpeedKmh => "speed_kmh",
+            Param::Irregularity => "irregularity",
+            Param::DipDepthMm => "dip_depth_mm",
+            Param::DipLengthM => "dip_length_m",
+            Param::DipCentreM => "dip_centre_m",
+            Param::VoidStartM => "void_start_m",
+            Param::VoidLengthM => "void_length_m",
+            Param::VoidLayer => "void_layer",
+            Param::Integrator => "integrator",
+            Param::Path(p) => p,
+        }
+        .to_string()
+    }
+
     pub fn is_text(&self) -> bool {
         matches!(self, Param::Irregularity | Param::VoidLayer | Param::Integrator)
     }
@@ -216,20 +238,42 @@ pub fn set_path(tree: &mut Value, path: &str, v: f64) -> Result<(), String> {
     }
 }
 
-/// Applies the assignments, in order, to a copy of `base`.
-pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, String> {
+/// Why assignments cannot make a case, and the study keys that are to blame (the first
+/// one is pointed at).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ApplyError {
+    pub message: String,
+    pub keys: Vec<String>,
+}
+
+impl From<String> for ApplyError {
+    fn from(message: String) -> Self {
+        Self { message, keys: vec![] }
+    }
+}
+
+/// Applies the assignments, in order, to a copy of `base`. A parameter the case does not
+/// use (a dip depth without a dip, both `speed_ms` and `speed_kmh`) is an error, not a
+/// silent no-op.
+pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, ApplyError> {
     let mut tree = serde_json::to_value(base).map_err(|e| e.to_string())?;
     for (p, v) in assignments {
         if let (Param::Path(path), AxisValue::Number(x)) = (p, v) {
             set_path(&mut tree, path, *x)?;
         }
     }
+    if assignments.iter().any(|(p, _)| *p == Param::SpeedMs) && assignments.iter().any(|(p, _)| *p == Param::SpeedKmh) {
+        return Err(ApplyError {
+            message: "both `speed_ms` and `speed_kmh` set the speed of this case; one would be ignored: keep one".into(),
+            keys: vec!["speed_kmh".into(), "speed_ms".into()],
+        });
+    }
     let mut case: Case = serde_json::from_value(tree).map_err(|e| e.to_string())?;
     for (p, v) in assignments {
         match (p, v) {
             (Param::SpeedMs, AxisValue::Number(x)) => case.run.speed_m_per_s = *x,
             (Param::SpeedKmh, AxisValue::Number(x)) => case.run.speed_m_per_s = *x / 3.6,
-            (Param::Integrator, AxisValue::Text(name)) => case.run.integrator = integrator(name)?,
+            (Param::Integrator, AxisValue::Text(name)) => case.run.integrator = integrator(name).map_err(ApplyError::from)?,
             _ => {}
         }
     }
@@ -252,7 +296,7 @@ fn integrator(name: &str) -> Result<Integrator, String> {
     }
 }
 
-fn irregularities(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<Irregularities, String> {
+fn irregularities(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<Irregularities, ApplyError> {
     let number = |want: &Param| {
         assignments.iter().rev().find_map(|(p, v)| match v {
             AxisValue::Number(x) if p == want => Some(*x),
@@ -268,7 +312,26 @@ fn irregularities(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<Irr
     let kind = text(&Param::Irregularity)
         .map(|s| IrregularityKind::parse(&s).ok_or_else(|| format!("unknown irregularity `{s}`")))
         .transpose()?
-        .ok_or("dip and void parameters need an `irregularity` (dip, void or dip_and_void)")?;
+        .ok_or_else(|| ApplyError {
+            message: "dip and void parameters need an `irregularity` (dip, void or dip_and_void)".into(),
+            keys: assignments.iter().filter(|(p, _)| p.is_irregularity()).map(|(p, _)| p.name()).collect(),
+        })?;
+    let unused = |which: &[Param], has: bool, what: &str| -> Result<(), ApplyError> {
+        match assignments.iter().find(|(p, _)| which.contains(p)) {
+            Some((p, _)) if !has => Err(ApplyError {
+                message: format!(
+                    "`{}` is set, but this case's irregularity `{}` has no {what}: the value would be ignored \
+                     (use an irregularity with a {what}, or do not set it for this case)",
+                    p.name(),
+                    kind.name()
+                ),
+                keys: vec![p.name()],
+            }),
+            _ => Ok(()),
+        }
+    };
+    unused(&[Param::DipDepthMm, Param::DipLengthM, Param::DipCentreM], kind.has_dip(), "dip")?;
+    unused(&[Param::VoidStartM, Param::VoidLengthM, Param::VoidLayer], kind.has_void(), "void")?;
     let here = case.rail_point_m();
     let void = kind.has_void().then(|| SupportVoid {
         start_m: number(&Param::VoidStartM).unwrap_or(here),
@@ -296,12 +359,12 @@ mod tests {
         let base = paper_case(PaperType::Smooth);
         let c = apply(&base, &[(Param::parse("layout.spans.0.damping_ratio"), AxisValue::Number(0.01))]).unwrap();
         assert_eq!(c.layout.spans[0].damping_ratio, 0.01);
-        let err = apply(&base, &[(Param::parse("vehicle.car_body_mas_kg"), AxisValue::Number(1.0))]).unwrap_err();
+        let err = apply(&base, &[(Param::parse("vehicle.car_body_mas_kg"), AxisValue::Number(1.0))]).unwrap_err().message;
         assert!(
             err.contains("no parameter `car_body_mas_kg` under `vehicle`") && err.contains("car_body_mass_kg"),
             "{err}"
         );
-        let err = apply(&base, &[(Param::parse("layout.spans.3.length_m"), AxisValue::Number(1.0))]).unwrap_err();
+        let err = apply(&base, &[(Param::parse("layout.spans.3.length_m"), AxisValue::Number(1.0))]).unwrap_err().message;
         assert!(err.contains("list of 1"), "{err}");
     }
 
@@ -310,7 +373,7 @@ mod tests {
         let base = paper_case(PaperType::Smooth);
         let c = apply(&base, &[(Param::parse("train.count"), AxisValue::Number(3.0))]).unwrap();
         assert_eq!(c.train.count, 3);
-        let err = apply(&base, &[(Param::parse("train.count"), AxisValue::Number(2.5))]).unwrap_err();
+        let err = apply(&base, &[(Param::parse("train.count"), AxisValue::Number(2.5))]).unwrap_err().message;
         assert!(err.contains("not a whole number"), "{err}");
         let c = apply(&base, &[(Param::Integrator, AxisValue::Text("wilson_theta".into()))]).unwrap();
         assert_eq!(c.run.integrator, Integrator::WilsonTheta { theta: 1.4 });
