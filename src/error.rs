@@ -5,7 +5,7 @@
 /// number to fix.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
-    #[error("{name} = {value} is not allowed: must be {allowed}")]
+    #[error("{name} = {} is not allowed: must be {allowed}", readable(*value))]
     InvalidParameter { name: String, value: f64, allowed: String },
     #[error("{what}: {detail}")]
     Inconsistent { what: String, detail: String },
@@ -48,6 +48,12 @@ pub enum CaseError {
     Model(#[from] ModelError),
     #[error(transparent)]
     Solve(#[from] SolveError),
+}
+
+/// A number for a message: as written for ordinary magnitudes, in exponent form when very
+/// large or small (`1e308`, `5e-324`, not three hundred digits).
+pub fn readable(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
 /// Checks `value > 0` (and finite).

@@ -96,7 +96,9 @@ mod tests {
         let x: Vec<f64> = (0..n)
             .map(|i| {
                 let t = i as f64 * dt;
-                1.0 * (2.0 * PI * 10.0 * t).sin() + 0.7 * (2.0 * PI * 45.0 * t + 0.3).sin() + 0.5 * (2.0 * PI * 100.0 * t).cos()
+                1.0 * (2.0 * PI * 10.0 * t).sin()
+                    + 0.7 * (2.0 * PI * 45.0 * t + 0.3).sin()
+                    + 0.5 * (2.0 * PI * 100.0 * t).cos()
             })
             .collect();
         let y = low_pass_zero_phase(&x, dt, Band { keep_up_to_hz: 45.0, remove_from_hz: 67.5 });

@@ -116,5 +116,10 @@ fn the_en_band_of_the_paper_span_and_its_deck_acceleration() {
     common::assert_close("EN-band vs raw deck acceleration", p.bridge_acc_en_ms2(), p.bridge_acc_ms2(), 0.05);
     // With the dip the raw value holds contact frequencies far above the band.
     let dip = peaks(&sweep_dip(62.0, 60.0));
-    assert!(dip.bridge_acc_en_ms2() < 0.8 * dip.bridge_acc_ms2(), "{} vs {}", dip.bridge_acc_en_ms2(), dip.bridge_acc_ms2());
+    assert!(
+        dip.bridge_acc_en_ms2() < 0.8 * dip.bridge_acc_ms2(),
+        "{} vs {}",
+        dip.bridge_acc_en_ms2(),
+        dip.bridge_acc_ms2()
+    );
 }

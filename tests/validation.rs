@@ -58,8 +58,8 @@ fn unphysical_values_name_the_parameter() {
             "irregularities.voids[0].start_m = -1",
         ),
         (with(|c| c.observation.bridge_point_m = Some(20.0)), "observation.bridge_point_m = 20"),
-        (with(|c| c.run.time_step_s = 1e-9), "run.time_step_s = 0.000000001"),
-        (with(|c| c.run.element_length_m = 1e-5), "run.element_length_m = 0.00001"),
+        (with(|c| c.run.time_step_s = 1e-9), "run.time_step_s = 1e-9"),
+        (with(|c| c.run.element_length_m = 1e-5), "run.element_length_m = 1e-5"),
     ];
     for (case, want) in cases {
         let msg = refused(&case);

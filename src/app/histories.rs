@@ -15,13 +15,21 @@ pub(super) fn simulate_cases(path: &Path, which: &[String], out: Option<PathBuf>
         chosen.push(c);
     }
     let out = out.unwrap_or_else(|| PathBuf::from("results").join(&study.name).join("histories"));
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut results = vec![];
+    create_out_dir(&out)?;
+    // File stems of the chosen cases, each once: a generated name `dip/0` and a name
+    // `dip_0` would otherwise write one file.
+    let mut stems: Vec<String> = vec![];
     for c in &chosen {
+        let plain = c.name.replace(['/', '\\'], "_");
+        let stem = if stems.contains(&plain) { format!("{plain}_case{}", c.index) } else { plain };
+        stems.push(stem);
+    }
+    let mut results = vec![];
+    for (c, stem) in chosen.iter().zip(&stems) {
         let r = crate::simulate(&c.case, &crate::SimulationOptions { record_histories: true })
             .with_context(|| format!("case {}", c.name))?;
         let h = r.histories.as_ref().context("histories were asked for")?;
-        let base = out.join(c.name.replace(['/', '\\'], "_"));
+        let base = out.join(stem);
         parquet::write_histories(&base, &history_columns(h))?;
         eprintln!("case {}: {} steps -> {}.parquet, .csv", c.name, r.n_steps, base.display());
         results.push((c.name.clone(), r));
@@ -32,7 +40,7 @@ pub(super) fn simulate_cases(path: &Path, which: &[String], out: Option<PathBuf>
             Some(CaseHistory { label: name.clone(), histories: r.histories.as_ref()?, peaks: &r.peaks })
         })
         .collect();
-    let stem = if chosen.len() == 1 { chosen[0].name.replace(['/', '\\'], "_") + "_" } else { String::new() };
+    let stem = if chosen.len() == 1 { format!("{}_", stems[0]) } else { String::new() };
     for (signal, chart) in history_charts(&cases) {
         let [png, svg] = crate::output::plot::write_chart(&out.join(format!("{stem}{signal}")), &chart)?;
         eprintln!("chart {} and {}", png.display(), svg.display());

@@ -35,7 +35,11 @@ fn read_part(dir: &Path) -> Result<Part> {
         })
         .collect::<Result<Vec<journal::Record>>>()?;
     if let Some(r) = records.iter().find(|r| !r.verified()) {
-        bail!("{}: the record of case {} fails its checksum (edited or damaged): run that shard again", outcomes_path.display(), r.case);
+        bail!(
+            "{}: the record of case {} fails its checksum (edited or damaged): run that shard again",
+            outcomes_path.display(),
+            r.case
+        );
     }
     Ok(Part { dir: dir.to_path_buf(), manifest, records })
 }
@@ -134,7 +138,7 @@ pub(super) fn merge(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
         })
         .collect::<Result<_>>()?;
 
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    create_out_dir(out)?;
     let _lock = lock_folder(out)?;
     let number = |p: &Part, key: &str| p.manifest[key].as_f64().unwrap_or(0.0);
     let run = RunFacts {

@@ -176,6 +176,15 @@ fn write_results(
     exit_for(&table, &failed, &violations)
 }
 
+/// Creates the output folder `dir` (and its parents) if missing; a file in its place is
+/// refused with a message that says so.
+fn create_out_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("--out {}: a file is there, not a folder; give a folder (it is created if missing)", dir.display());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| anyhow::anyhow!("cannot create the folder {}: {e}", dir.display()))
+}
+
 /// Holds an exclusive lock on `dir` (flock on the folder itself, released when the
 /// process ends however it ends), so two runs never write into one output folder.
 fn lock_folder(dir: &Path) -> Result<std::fs::File> {

@@ -79,7 +79,7 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(EXIT_OK));
     }
     let out = args.out.unwrap_or_else(|| default_out(&study.name, shard));
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    create_out_dir(&out)?;
     let _lock = lock_folder(&out)?;
     // The folder never shows an older run's table as if it were this run's, nor the
     // temporary files of a run killed while writing.

@@ -1,8 +1,13 @@
 //! One case: everything needed to run a simulation, as plain data.
 
 use super::{
-    bridge::Layout, irregularity::Irregularities, observation::{Observation, PeakWindow}, run::RunSettings, track::Track,
-    train::Train, vehicle::Vehicle,
+    bridge::Layout,
+    irregularity::Irregularities,
+    observation::{Observation, PeakWindow},
+    run::RunSettings,
+    track::Track,
+    train::Train,
+    vehicle::Vehicle,
 };
 use crate::error::ModelError;
 use crate::vehicle::RigidVehicle;
@@ -99,11 +104,6 @@ pub const COARSE_STEP_ADVANCE: f64 = 0.1;
 /// (`T̄/T = (ω dt/2) / atan(ω dt/2)`; Chopra, *Dynamics of Structures*, 4th ed., 5.5.2,
 /// recommends `dt <= T/10`).
 pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
-
-/// A number for a message: four significant digits, in exponent form when large or small.
-fn fmt_number(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e6 || x.abs() < 1e-3) { format!("{x:.3e}") } else { format!("{}", (x * 1e4).round() / 1e4) }
-}
 
 /// The first bending frequencies (Hz, ascending) of a beam over `spans`, pinned at every
 /// support: `f_n = n² π / (2 L²) √(EI/m)` for one span, else the eigenfrequencies of a
@@ -252,7 +252,7 @@ impl Case {
                         "at least {} m/s² (braking less): from {v} m/s it stops the train with its front wheel at \
                          {front_at_stop:.2} m, before its last wheel has left the bridge and observation points \
                          (front wheel at {needed:.2} m)",
-                        fmt_number(-v * v / (2.0 * (needed.min(end) - start)))
+                        crate::error::readable((-v * v / (2.0 * (needed.min(end) - start)) * 1e4).round() / 1e4)
                     ),
                 ));
             }

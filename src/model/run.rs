@@ -115,6 +115,9 @@ pub struct RunSettings {
     pub initial_state: InitialState,
 }
 
+/// Speeds accepted (m/s): from a crawl to beyond the rail speed record (157 m/s).
+pub const SPEED_RANGE_M_PER_S: (f64, f64) = (0.1, 200.0);
+
 /// Longest run accepted, in time steps; beyond it a case is surely mis-typed.
 pub const MAX_STEPS: usize = 20_000_000;
 
@@ -156,6 +159,19 @@ impl RunSettings {
 
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
         require_positive("run.speed_m_per_s", self.speed_m_per_s)?;
+        if !(SPEED_RANGE_M_PER_S.0..=SPEED_RANGE_M_PER_S.1).contains(&self.speed_m_per_s) {
+            return Err(ModelError::invalid(
+                "run.speed_m_per_s",
+                self.speed_m_per_s,
+                format!(
+                    "in [{}, {}] m/s ({} to {} km/h), the speeds of rail vehicles",
+                    SPEED_RANGE_M_PER_S.0,
+                    SPEED_RANGE_M_PER_S.1,
+                    (SPEED_RANGE_M_PER_S.0 * 360.0).round() / 100.0,
+                    (SPEED_RANGE_M_PER_S.1 * 360.0).round() / 100.0
+                ),
+            ));
+        }
         if !self.acceleration_m_per_s2.is_finite() {
             return Err(ModelError::invalid("run.acceleration_m_per_s2", self.acceleration_m_per_s2, "finite"));
         }

@@ -97,7 +97,9 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
                                  have (a bridge column without spans, a car body of moving forces) cannot pass \
                                  a bound"
                         .to_string()),
-                    Some(x) if !x.is_finite() => Err(format!("the value is {x}, not a finite number, in a case that ran")),
+                    Some(x) if !x.is_finite() => {
+                        Err(format!("the value is {x}, not a finite number, in a case that ran"))
+                    }
                     Some(x) => Ok(x),
                 },
                 Some(_) => Err(format!("`{}` is not a numeric column", b.column)),

@@ -30,7 +30,12 @@ pub fn peak_window_words(cases: &[crate::model::Case]) -> String {
     use crate::model::observation::PeakWindow;
     let mut kinds: Vec<(PeakWindow, u64)> = cases
         .iter()
-        .map(|c| (c.observation.peak_window, if c.observation.peak_window == PeakWindow::Passage { c.observation.approach_m.to_bits() } else { 0 }))
+        .map(|c| {
+            (
+                c.observation.peak_window,
+                if c.observation.peak_window == PeakWindow::Passage { c.observation.approach_m.to_bits() } else { 0 },
+            )
+        })
         .collect();
     kinds.sort_by_key(|(w, a)| (w.name(), *a));
     kinds.dedup();

@@ -142,7 +142,10 @@ impl PeakTable {
             (super::summary::WINDOW_START, (|p: &crate::output::CasePeaks| p.window_start_s) as fn(&_) -> f64),
             (super::summary::WINDOW_END, |p| p.window_end_s),
         ] {
-            columns.push((name.into(), ColumnData::Number(peaks.iter().map(|p| p.and_then(|p| finite(time(p)))).collect())));
+            columns.push((
+                name.into(),
+                ColumnData::Number(peaks.iter().map(|p| p.and_then(|p| finite(time(p)))).collect()),
+            ));
         }
         Self { columns }
     }

@@ -123,8 +123,7 @@ impl CoupledStep {
             }
             let r = &w.profile;
             self.s0[j] = kp * r.value - cp * w.n_dot(inp.track_hv) + cp * v * r.slope;
-            self.m0[j] =
-                mw * (-w.n_dot(inp.track_ha) - 2.0 * v * w.dn_dot(inp.track_hv) + w.imposed_acc_ms2);
+            self.m0[j] = mw * (-w.n_dot(inp.track_ha) - 2.0 * v * w.dn_dot(inp.track_hv) + w.imposed_acc_ms2);
             let upper_hist = wc.upper.map_or(0.0, |t| cp * t.dot_slice(inp.vehicle_hv));
             self.c[j] = wc.static_load_n - self.s0[j] - self.m0[j] - upper_hist;
         }

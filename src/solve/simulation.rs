@@ -396,7 +396,6 @@ impl<'a> PreparedCase<'a> {
             }
             record(t, front, &q, &qdd, &u, &udd, &contact, &wheel_load);
         }
-        drop(record);
         Ok(CaseResult {
             peaks: peaks.finish(),
             histories,

@@ -20,11 +20,19 @@ pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case>
             return None;
         }
     };
-    let mut tree = serde_json::to_value(&case).ok()?;
+    let preset_tree = serde_json::to_value(&case).ok()?;
+    let mut tree = preset_tree.clone();
     let mut overrides = base.clone();
     overrides.remove("preset");
-    let overrides = serde_json::to_value(&overrides).ok()?;
     let before = report.problems.len();
+    // NaN and dates have no JSON form: said here, at their key, not as "null" later.
+    for (k, v) in &overrides {
+        unrepresentable(v, &mut vec![Seg::Key(k.clone())], report);
+    }
+    if report.problems.len() > before {
+        return None;
+    }
+    let overrides = serde_json::to_value(&overrides).ok()?;
     merge(&mut tree, &overrides, &mut vec![], report);
     if report.problems.len() > before {
         return None;
@@ -32,11 +40,77 @@ pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case>
     match serde_json::from_value(tree) {
         Ok(case) => Some(case),
         Err(e) => {
-            let msg = e.to_string();
-            let key = msg.split('`').nth(1).unwrap_or("base").to_string();
-            report.key(&[Step::Key("base")], &key, format!("in [base]: {msg}"));
+            // Find the override(s) the model refuses by trying each alone on the preset.
+            let mut leaves = vec![];
+            leaf_paths(&overrides, &mut vec![], &mut leaves);
+            let mut located = false;
+            for path in leaves {
+                let mut alone = preset_tree.clone();
+                let mut scratch = Report { map: report.map, problems: vec![] };
+                merge(&mut alone, &only(&overrides, &path), &mut vec![], &mut scratch);
+                if let Err(e) = serde_json::from_value::<Case>(alone) {
+                    report.value(&steps(&path), &dotted(&path), e.to_string());
+                    located = true;
+                }
+            }
+            if !located {
+                report.key(&[Step::Key("base")], "base", format!("the [base] overrides together: {e}"));
+            }
             None
         }
+    }
+}
+
+/// Reports the non-finite numbers and the dates in `v` (at `path`), which no model
+/// parameter can hold.
+fn unrepresentable(v: &toml::Value, path: &mut Vec<Seg>, report: &mut Report) {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => {
+            report.value(&steps(path), &dotted(path), format!("{f} is not a finite number"));
+        }
+        toml::Value::Datetime(d) => {
+            report.value(&steps(path), &dotted(path), format!("`{d}` is a date or time, not a number or a word"));
+        }
+        toml::Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                path.push(Seg::Index(i));
+                unrepresentable(item, path, report);
+                path.pop();
+            }
+        }
+        toml::Value::Table(t) => {
+            for (k, item) in t {
+                path.push(Seg::Key(k.clone()));
+                unrepresentable(item, path, report);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The paths of the values (not tables) in `v`.
+fn leaf_paths(v: &Value, path: &mut Vec<Seg>, out: &mut Vec<Vec<Seg>>) {
+    match v {
+        Value::Object(map) if !map.is_empty() => {
+            for (k, item) in map {
+                path.push(Seg::Key(k.clone()));
+                leaf_paths(item, path, out);
+                path.pop();
+            }
+        }
+        _ => out.push(path.clone()),
+    }
+}
+
+/// The part of `v` on `path` alone.
+fn only(v: &Value, path: &[Seg]) -> Value {
+    match path.split_first() {
+        Some((Seg::Key(k), rest)) => {
+            let inner = v.get(k).map_or(Value::Null, |x| only(x, rest));
+            Value::Object([(k.clone(), inner)].into_iter().collect())
+        }
+        _ => v.clone(),
     }
 }
 

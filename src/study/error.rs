@@ -28,8 +28,9 @@ impl std::fmt::Display for Problem {
 
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    #[error("cannot read {path}: {source}")]
-    Read { path: PathBuf, source: std::io::Error },
+    /// The file could not be read (the OS's reason is said once, not again as a cause).
+    #[error("cannot read {}: {reason}", path.display())]
+    Read { path: PathBuf, reason: std::io::Error },
     /// Everything found wrong with the file, in the order of the file; nothing was run.
     #[error("{}", describe(path, problems))]
     Problems { path: PathBuf, problems: Vec<Problem> },

@@ -29,6 +29,9 @@ use values::{axis_value, axis_values, check_bound, check_param};
 /// Largest grid accepted; a larger one is almost surely a mistyped range.
 pub const MAX_CASES: usize = 100_000;
 
+/// Largest study file read (bytes): a study of many cases is a few axes, not a long file.
+pub const MAX_STUDY_BYTES: u64 = 16 << 20;
+
 /// Most distinct reasons for invalid cases listed; the rest are counted.
 const MAX_REASONS: usize = 20;
 
@@ -61,7 +64,24 @@ pub struct Study {
 impl Study {
     /// Reads, expands and validates a study file.
     pub fn load(path: &Path) -> Result<Self, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|source| StudyError::Read { path: path.into(), source })?;
+        use std::io::Read;
+        let read = |reason| StudyError::Read { path: path.into(), reason };
+        let file = std::fs::File::open(path).map_err(read)?;
+        let mut bytes = vec![];
+        file.take(MAX_STUDY_BYTES + 1).read_to_end(&mut bytes).map_err(read)?;
+        let problem = |message: String| StudyError::Problems {
+            path: path.into(),
+            problems: vec![Problem { at: None, key: None, message }],
+        };
+        if bytes.len() as u64 > MAX_STUDY_BYTES {
+            return Err(problem(format!(
+                "larger than {} MiB: not a study file (a study of many cases is written with axes)",
+                MAX_STUDY_BYTES >> 20
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            problem(format!("not UTF-8 text (byte {} is not): a study file is TOML", e.utf8_error().valid_up_to()))
+        })?;
         Self::from_text(path, &text)
     }
 
@@ -69,14 +89,25 @@ impl Study {
     /// problem of the file is reported at once, each with its line and column.
     pub fn from_text(path: &Path, text: &str) -> Result<Self, StudyError> {
         let fail = |problems: Vec<Problem>| StudyError::Problems { path: path.into(), problems };
+        if text.lines().all(|l| l.trim().is_empty() || l.trim_start().starts_with('#')) {
+            return Err(fail(vec![Problem {
+                at: None,
+                key: None,
+                message: "the study file is empty (or only comments): it needs at least a [base], a [[case]] or an \
+                          [[axis]]; to run the paper's example, give `[base]` with `preset = \"paper\"`"
+                    .into(),
+            }]));
+        }
         let map = SourceMap::parse(text).map_err(|(at, message)| fail(vec![Problem { at, key: None, message }]))?;
         let mut report = Report { map: &map, problems: vec![] };
         check_structure(&mut report);
         if !report.problems.is_empty() {
             return Err(fail(report.finish()));
         }
-        let file: StudyFile =
-            map.deserialize().map_err(|(at, message)| fail(vec![Problem { at, key: None, message }]))?;
+        let file: StudyFile = map.deserialize().map_err(|(at, message)| {
+            let key = at.and_then(|a| key_on_line(text, a.line));
+            fail(vec![Problem { at, key, message: plain_serde(&message) }])
+        })?;
         let study = expand(path, text, file, &mut report);
         match study {
             Some(study) if report.problems.is_empty() => Ok(study),
@@ -89,6 +120,55 @@ impl Study {
     }
 }
 
+/// Characters a case or study name cannot hold: path separators (names become file and
+/// folder names), the comma (`--case A,B` separates names), and what breaks a Markdown
+/// table or HTML (`|`, `<`, `>`, `` ` ``).
+pub const NAME_FORBIDDEN: [char; 7] = ['/', '\\', ',', '|', '<', '>', '`'];
+
+/// Whether `name` can name a case or a study (`what`); if not, why not.
+fn check_name(name: &str, what: &str) -> Result<(), String> {
+    if name.is_empty() {
+        return Err(format!("a {what} name cannot be empty (leave `name` out for the default)"));
+    }
+    if name.trim() != name {
+        return Err(format!("the {what} name `{name}` starts or ends with a space"));
+    }
+    if let Some(c) = name.chars().find(|c| c.is_control()) {
+        return Err(format!("the {what} name {name:?} holds a control character ({c:?}): one line of text, please"));
+    }
+    if let Some(c) = name.chars().find(|c| NAME_FORBIDDEN.contains(c)) {
+        return Err(format!(
+            "`{c}` cannot be in a {what} name (`{name}`): names become file names, are picked with --case A,B and \
+             are written into Markdown tables; use letters, digits, spaces and - _ . + ( ) = instead"
+        ));
+    }
+    Ok(())
+}
+
+/// The key written on line `line` (1-based) of `text`: what stands before its `=`.
+fn key_on_line(text: &str, line: usize) -> Option<String> {
+    let (key, _) = text.lines().nth(line.checked_sub(1)?)?.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    (!key.is_empty() && !key.starts_with('[')).then(|| key.to_string())
+}
+
+/// serde's "invalid type: string \"3.5\", expected f64" as "expects a number, got the
+/// text \"3.5\"".
+fn plain_serde(message: &str) -> String {
+    let Some((got, expected)) = message.strip_prefix("invalid type: ").and_then(|m| m.split_once(", expected ")) else {
+        return message.to_string();
+    };
+    let want = match expected.trim() {
+        "f64" | "f32" => "a number",
+        "usize" | "u64" | "u32" | "i64" => "a whole number",
+        "a string" => "a word (in quotes)",
+        other => other,
+    };
+    let got =
+        got.strip_prefix("string ").map_or(got.to_string(), |t| format!("the text {t} (numbers go without quotes)"));
+    format!("expects {want}, got {got}")
+}
+
 /// The problems of the content (base, cases, axes, bounds, each expanded case), and the
 /// study when there were none that keep it from being expanded.
 fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Option<Study> {
@@ -96,7 +176,9 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
         .name
         .clone()
         .unwrap_or_else(|| path.file_stem().map_or("study".into(), |s| s.to_string_lossy().into_owned()));
-    if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+    if let Err(m) = check_name(&name, "study") {
+        report.value(&[Step::Key("name")], "name", m);
+    } else if name == "." || name == ".." {
         report.value(&[Step::Key("name")], "name", format!("`{name}` cannot name an output folder"));
     }
     let base = base_case(&file.base, report);
@@ -105,6 +187,15 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
     // Columns and the assignments of each explicit case.
     let mut columns: Vec<String> = vec![];
     let mut entries: Vec<(String, Vec<(String, AxisValue)>)> = vec![];
+    let mut names: std::collections::HashSet<String> = Default::default();
+    if file.cases.len() > MAX_CASES {
+        report.key(
+            &[Step::Key("case"), Step::Index(MAX_CASES), Step::Key("name")],
+            "case",
+            format!("the study has {} explicit cases, more than the {MAX_CASES} allowed", file.cases.len()),
+        );
+        return None;
+    }
     for (i, table) in file.cases.iter().enumerate() {
         let mut case_name = format!("case{i}");
         let mut sets = vec![];
@@ -113,7 +204,10 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             let at = [Step::Key("case"), Step::Index(i), Step::Key(k)];
             if k == "name" {
                 match v.as_str() {
-                    Some(s) => case_name = s.to_string(),
+                    Some(s) => match check_name(s, "case") {
+                        Ok(()) => case_name = s.to_string(),
+                        Err(m) => report.value(&at, "name", m),
+                    },
                     None => report.value(&at, "name", "a case name is text"),
                 }
                 continue;
@@ -126,7 +220,7 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
                 columns.push(k.clone());
             }
         }
-        if entries.iter().any(|(n, _)| n == &case_name) {
+        if !names.insert(case_name.clone()) {
             report.value(&[Step::Key("case"), Step::Index(i), Step::Key("name")], "name", {
                 format!("two cases are named `{case_name}`")
             });
@@ -226,10 +320,11 @@ fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Report) -> Opti
             };
             let typed: Vec<(Param, AxisValue)> =
                 assignments.iter().map(|(n, v)| (Param::parse(n), v.clone())).collect();
-            let built = params::apply(&base, &typed).map_err(|e| (e.message, e.keys)).and_then(|c| match c.validate() {
-                Ok(w) => Ok((c, w)),
-                Err(e) => Err((e.to_string(), e.parameters().iter().map(|p| p.to_string()).collect())),
-            });
+            let built =
+                params::apply(&base, &typed).map_err(|e| (e.message, e.keys)).and_then(|c| match c.validate() {
+                    Ok(w) => Ok((c, w)),
+                    Err(e) => Err((e.to_string(), e.parameters().iter().map(|p| p.to_string()).collect())),
+                });
             match built {
                 Ok((case, warnings)) => {
                     let values = columns

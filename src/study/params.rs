@@ -264,7 +264,8 @@ pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, Ap
     }
     if assignments.iter().any(|(p, _)| *p == Param::SpeedMs) && assignments.iter().any(|(p, _)| *p == Param::SpeedKmh) {
         return Err(ApplyError {
-            message: "both `speed_ms` and `speed_kmh` set the speed of this case; one would be ignored: keep one".into(),
+            message: "both `speed_ms` and `speed_kmh` set the speed of this case; one would be ignored: keep one"
+                .into(),
             keys: vec!["speed_kmh".into(), "speed_ms".into()],
         });
     }
@@ -273,7 +274,9 @@ pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, Ap
         match (p, v) {
             (Param::SpeedMs, AxisValue::Number(x)) => case.run.speed_m_per_s = *x,
             (Param::SpeedKmh, AxisValue::Number(x)) => case.run.speed_m_per_s = *x / 3.6,
-            (Param::Integrator, AxisValue::Text(name)) => case.run.integrator = integrator(name).map_err(ApplyError::from)?,
+            (Param::Integrator, AxisValue::Text(name)) => {
+                case.run.integrator = integrator(name).map_err(ApplyError::from)?
+            }
             _ => {}
         }
     }
@@ -359,12 +362,14 @@ mod tests {
         let base = paper_case(PaperType::Smooth);
         let c = apply(&base, &[(Param::parse("layout.spans.0.damping_ratio"), AxisValue::Number(0.01))]).unwrap();
         assert_eq!(c.layout.spans[0].damping_ratio, 0.01);
-        let err = apply(&base, &[(Param::parse("vehicle.car_body_mas_kg"), AxisValue::Number(1.0))]).unwrap_err().message;
+        let err =
+            apply(&base, &[(Param::parse("vehicle.car_body_mas_kg"), AxisValue::Number(1.0))]).unwrap_err().message;
         assert!(
             err.contains("no parameter `car_body_mas_kg` under `vehicle`") && err.contains("car_body_mass_kg"),
             "{err}"
         );
-        let err = apply(&base, &[(Param::parse("layout.spans.3.length_m"), AxisValue::Number(1.0))]).unwrap_err().message;
+        let err =
+            apply(&base, &[(Param::parse("layout.spans.3.length_m"), AxisValue::Number(1.0))]).unwrap_err().message;
         assert!(err.contains("list of 1"), "{err}");
     }
 
