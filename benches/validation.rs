@@ -13,7 +13,7 @@ fn main() {
 
 /// `n` explicit `[[case]]` entries, each with its own name and speed.
 fn explicit_cases(n: usize) -> String {
-    let mut s = String::from("[base]\npreset = \"paper\"\n");
+    let mut s = String::from("[base]\npreset = \"paper\"\nrun.max_advance_per_step = 0.5\n");
     for i in 0..n {
         s.push_str(&format!("[[case]]\nname = \"c{i}\"\nspeed_ms = {}\n", 20.0 + (i % 80) as f64));
     }
@@ -25,7 +25,7 @@ fn axis_cases(n: usize) -> String {
     let speeds: Vec<String> = (0..100).map(|i| format!("{}", 20.0 + 0.8 * i as f64)).collect();
     let depths: Vec<String> = (0..n / 100).map(|i| format!("{}", 0.5 + 1e-3 * i as f64)).collect();
     format!(
-        "[base]\npreset = \"paper\"\n[[case]]\nirregularity = \"dip\"\n[[axis]]\nname = \"speed_ms\"\nvalues = [{}]\n\
+        "[base]\npreset = \"paper\"\nrun.max_advance_per_step = 0.5\n[[case]]\nirregularity = \"dip\"\n[[axis]]\nname = \"speed_ms\"\nvalues = [{}]\n\
          [[axis]]\nname = \"dip_depth_mm\"\nvalues = [{}]\n",
         speeds.join(", "),
         depths.join(", ")

@@ -52,6 +52,16 @@ impl Train {
         if !(1..=MAX_VEHICLES).contains(&self.count) {
             return Err(ModelError::invalid("train.count", self.count as f64, format!("between 1 and {MAX_VEHICLES}")));
         }
+        if !self.vehicles.is_empty() && self.count != 1 {
+            return Err(ModelError::invalid(
+                "train.count",
+                self.count as f64,
+                format!(
+                    "left out (or 1) when train.vehicles lists the train's {} vehicles: the count would be ignored",
+                    self.vehicles.len()
+                ),
+            ));
+        }
         if self.vehicles.len() > MAX_VEHICLES {
             return Err(ModelError::invalid(
                 "train.vehicles",

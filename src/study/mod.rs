@@ -98,6 +98,19 @@ impl Study {
                     .into(),
             }]));
         }
+        // A file of more cases than any study may have is refused before it is parsed (the
+        // parsed document takes about 100 times the text's size).
+        let headers = text.lines().filter(|l| l.trim() == "[[case]]").count();
+        if headers > MAX_CASES {
+            return Err(fail(vec![Problem {
+                at: None,
+                key: Some("case".into()),
+                message: format!(
+                    "the study has {headers} [[case]] entries, more than the {MAX_CASES} cases allowed; write a \
+                     large study with axes"
+                ),
+            }]));
+        }
         let map = SourceMap::parse(text).map_err(|(at, message)| fail(vec![Problem { at, key: None, message }]))?;
         let mut report = Report { map: &map, problems: vec![] };
         check_structure(&mut report);
