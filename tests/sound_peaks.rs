@@ -123,3 +123,39 @@ fn the_en_band_of_the_paper_span_and_its_deck_acceleration() {
         dip.bridge_acc_ms2()
     );
 }
+
+#[test]
+fn the_window_takes_in_a_rail_point_on_the_embankment() {
+    // A transition study: the rail observed 20 m before the bridge (at 25 m). The window
+    // must open 10 m before that point, not 10 m before the bridge.
+    let mut case = paper_case(PaperType::Dip);
+    case.layout.left_embankment_m = 60.0;
+    case.observation.rail_point_m = Some(40.0);
+    case.irregularities.dips[0].centre_m = 40.0;
+    let p = peaks(&case);
+    let reaches_30_m = (30.0 - 25.0) / case.run.speed_m_per_s;
+    assert!((p.window_start_s - reaches_30_m).abs() <= 0.005 + 1e-9, "window opens at {}", p.window_start_s);
+    // The dip at the rail point drives the rail acceleration: its peak is inside.
+    assert!(p.rail_acc.abs_max().1 >= p.window_start_s && p.rail_acc_ms2() > 10.0, "{:?}", p.rail_acc);
+}
+
+#[test]
+fn the_dip_shift_does_not_matter_with_wilson_theta_either() {
+    for speed in [40.0, 62.0] {
+        let run = |centre: f64| {
+            let mut c = sweep_dip(speed, centre);
+            c.run.integrator = vtb::model::run::Integrator::WilsonTheta { theta: 1.4 };
+            peaks(&c)
+        };
+        let (a, b) = (run(60.0), run(60.000001));
+        for col in PEAK_COLUMNS {
+            let (x, y) = ((col.value)(&a), (col.value)(&b));
+            let floor = if col.name == "contact_loss_s" { 1e-5 } else { 1e-12 };
+            assert!(
+                (x - y).abs() <= 0.01 * x.abs().max(y.abs()) + floor,
+                "Wilson, {speed} m/s, {}: {x} vs {y}",
+                col.name
+            );
+        }
+    }
+}

@@ -26,8 +26,15 @@ pub(super) fn simulate_cases(path: &Path, which: &[String], out: Option<PathBuf>
     }
     let mut results = vec![];
     for (c, stem) in chosen.iter().zip(&stems) {
-        let r = crate::simulate(&c.case, &crate::SimulationOptions { record_histories: true })
-            .with_context(|| format!("case {}", c.name))?;
+        let r = match crate::simulate(&c.case, &crate::SimulationOptions { record_histories: true }) {
+            Ok(r) => r,
+            // A case that fails to solve is a failed case (1), not bad input.
+            Err(crate::CaseError::Solve(e)) => {
+                eprintln!("failed: case {}: {e}", c.name);
+                return Ok(ExitCode::from(EXIT_FAILED));
+            }
+            Err(e) => return Err(anyhow::anyhow!("case {}: {e}", c.name)),
+        };
         let h = r.histories.as_ref().context("histories were asked for")?;
         let base = out.join(stem);
         parquet::write_histories(&base, &history_columns(h))?;

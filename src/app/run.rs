@@ -60,6 +60,16 @@ pub(super) fn run_study(path: &Path, args: RunArgs) -> Result<ExitCode> {
         Some((i, n)) => study.shard(i, n),
         None => study.cases.clone(),
     };
+    if let Some((i, n)) = shard
+        && cases.is_empty()
+    {
+        bail!(
+            "shard {i}/{n} of {}: the study has {} cases, so this shard has none; use at most {} shards",
+            path.display(),
+            study.cases.len(),
+            study.cases.len()
+        );
+    }
     if args.dry_run {
         println!(
             "{}: {} cases{}",

@@ -38,6 +38,9 @@ pub enum Warning {
     /// The time step resolves the highest bridge frequency an acceleration check needs
     /// with fewer than [`MIN_STEPS_PER_PERIOD`] steps per period.
     CoarseForFrequency { time_step_s: f64, frequency_hz: f64, period_error: f64 },
+    /// The passage window opens before the run starts, so the vehicle's settling after
+    /// its static start counts towards the peaks.
+    WindowOpensAtStart { window_from_m: f64, start_m: f64 },
 }
 
 impl Warning {
@@ -46,6 +49,7 @@ impl Warning {
         match self {
             Warning::CoarseStepUndamped { .. } => "coarse_step_undamped",
             Warning::CoarseForFrequency { .. } => "coarse_for_frequency",
+            Warning::WindowOpensAtStart { .. } => "window_opens_at_start",
         }
     }
 }
@@ -69,6 +73,14 @@ impl std::fmt::Display for Warning {
                 1.0 / (time_step_s * frequency_hz),
                 100.0 * period_error,
                 1e3 / (MIN_STEPS_PER_PERIOD * frequency_hz)
+            ),
+            Warning::WindowOpensAtStart { window_from_m, start_m } => write!(
+                f,
+                "the peak window opens with the front wheel at {window_from_m:.2} m (observation.approach_m before \
+                 the bridge), but the run starts with it at {start_m:.2} m: the vehicle's settling after its static \
+                 start counts towards the peaks; lengthen layout.left_embankment_m by {:.2} m (or shorten \
+                 run.entry_margin_m or observation.approach_m)",
+                start_m - window_from_m
             ),
         }
     }
@@ -226,25 +238,12 @@ impl Case {
             .unwrap_or(0.0)
             .max(self.rail_point_m())
             .max(self.bridge_points_m().into_iter().fold(0.0, f64::max));
-        let rear_at_end = end - vehicle.wheelbase_m();
-        if rear_at_end < observed_end && self.run.acceleration_m_per_s2 >= 0.0 {
-            return Err(ModelError::Inconsistent {
-                what: "layout.right_embankment_m".into(),
-                detail: format!(
-                    "the run ends when the front wheel is {} m from the track end, but then the last wheel has not \
-                     yet left the bridge and observation points (it is at {rear_at_end:.2} m, they end at \
-                     {observed_end:.2} m): make the right embankment at least {:.2} m longer",
-                    self.run.exit_margin_m,
-                    observed_end - rear_at_end
-                ),
-            });
-        }
         let a = self.run.acceleration_m_per_s2;
         if a < 0.0 {
             let v = self.run.speed_m_per_s;
             let front_at_stop = start + v * v / (2.0 * -a);
             let needed = observed_end + vehicle.wheelbase_m();
-            if front_at_stop < needed.min(end) {
+            if front_at_stop < end && front_at_stop < needed {
                 return Err(ModelError::invalid(
                     "run.acceleration_m_per_s2",
                     a,
@@ -256,6 +255,19 @@ impl Case {
                     ),
                 ));
             }
+        }
+        let rear_at_end = end - vehicle.wheelbase_m();
+        if rear_at_end < observed_end {
+            return Err(ModelError::Inconsistent {
+                what: "layout.right_embankment_m".into(),
+                detail: format!(
+                    "the run ends when the front wheel is {} m from the track end, but then the last wheel has not \
+                     yet left the bridge and observation points (it is at {rear_at_end:.2} m, they end at \
+                     {observed_end:.2} m): make the right embankment at least {:.2} m longer",
+                    self.run.exit_margin_m,
+                    observed_end - rear_at_end
+                ),
+            });
         }
         let steps = self.run.duration_s(end - start) / self.run.effective_time_step_s(end - start);
         if steps > super::run::MAX_STEPS as f64 {
@@ -269,6 +281,20 @@ impl Case {
             ));
         }
         let mut warnings = vec![];
+        let (window_from, window_to) = self.peak_window_front_m(&vehicle);
+        if window_to < start || window_from > end {
+            return Err(ModelError::Inconsistent {
+                what: "run.entry_margin_m".into(),
+                detail: format!(
+                    "the peak window (front wheel from {window_from:.2} to {window_to:.2} m) and the run (front wheel \
+                     from {start:.2} to {end:.2} m) do not meet: no peak could be taken; move the train's start \
+                     (run.entry_margin_m) or the observation points"
+                ),
+            });
+        }
+        if window_from < start {
+            warnings.push(Warning::WindowOpensAtStart { window_from_m: window_from, start_m: start });
+        }
         let dt = self.run.effective_time_step_s(end - start);
         let advance = self.run.max_speed_m_per_s(end - start) * dt / self.run.element_length_m;
         if advance > 1.0 {
@@ -318,14 +344,17 @@ impl Case {
     }
 
     /// The front-wheel positions (m) between which the peaks are taken: the passage
-    /// window of [`PeakWindow::Passage`], or the whole run.
+    /// window of [`PeakWindow::Passage`] (over the bridge and the rail observation
+    /// point), or the whole run.
     pub fn peak_window_front_m(&self, vehicle: &RigidVehicle) -> (f64, f64) {
         match self.observation.peak_window {
             PeakWindow::WholeRun => (f64::NEG_INFINITY, f64::INFINITY),
             PeakWindow::Passage => {
+                let rail = self.rail_point_m();
                 let (first, last) = match self.layout.spans.len() {
-                    0 => (self.rail_point_m(), self.rail_point_m()),
-                    n => (self.layout.span_extent_m(0).0, self.layout.span_extent_m(n - 1).1),
+                    0 => (rail, rail),
+                    // The rail observation point may lie on an embankment (a transition study).
+                    n => (self.layout.span_extent_m(0).0.min(rail), self.layout.span_extent_m(n - 1).1.max(rail)),
                 };
                 let a = self.observation.approach_m;
                 (first - a, last + a + vehicle.wheelbase_m())

@@ -329,30 +329,39 @@ impl PeakRecorder {
     }
 
     /// Adds the time between the previous sample and this one during which some wheel
-    /// was in tension, each force taken as linear between the samples (the longest such
-    /// stretch of any one wheel; exact when one wheel is in tension at a time).
+    /// was in tension, each force taken as linear between the samples.
     fn contact_loss(&mut self, s: &Sample) {
         let first = match self.previous {
             None => s.contact_n.iter().position(|&p| p < 0.0).map(|j| (s.t_s, s.front_wheel_m, j)),
             Some((t0, x0)) => {
                 let dt = s.t_s - t0;
-                let mut longest: f64 = 0.0;
+                // Each wheel's tension is a stretch at the start of the interval, at its
+                // end, or all of it (forces linear between samples): the union is the
+                // longest start stretch plus the longest end stretch, at most all of it.
+                let (mut head, mut tail): (f64, f64) = (0.0, 0.0);
                 let mut earliest: Option<(f64, usize)> = None;
                 for (j, (&p0, &p1)) in self.previous_contact_n.iter().zip(s.contact_n).enumerate() {
-                    let (negative, start) = match (p0 < 0.0, p1 < 0.0) {
+                    let start = match (p0 < 0.0, p1 < 0.0) {
                         (false, false) => continue,
-                        (true, true) => (1.0, 0.0),
-                        (true, false) => (p0 / (p0 - p1), 0.0),
+                        (true, true) => {
+                            head = 1.0;
+                            0.0
+                        }
+                        (true, false) => {
+                            head = head.max(p0 / (p0 - p1));
+                            0.0
+                        }
                         (false, true) => {
                             let zero = p0 / (p0 - p1);
-                            (1.0 - zero, zero)
+                            tail = tail.max(1.0 - zero);
+                            zero
                         }
                     };
-                    longest = longest.max(negative);
                     if earliest.is_none_or(|(e, _)| start < e) {
                         earliest = Some((start, j));
                     }
                 }
+                let longest = (head + tail).min(1.0);
                 self.peaks.contact_loss_s += longest * dt;
                 earliest.map(|(f, j)| (t0 + f * dt, x0 + f * (s.front_wheel_m - x0), j))
             }
@@ -442,5 +451,58 @@ impl Histories {
         for (h, &p) in self.wheel_load_n.iter_mut().zip(s.wheel_load_n) {
             h.push(p);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recorder(n_wheels: usize) -> PeakRecorder {
+        PeakRecorder::new(PeakLayout {
+            n_wheels,
+            n_car_bodies: 0,
+            n_bridge_points: 0,
+            static_wheel_load_n: vec![1.0; n_wheels],
+            front_wheels: vec![0],
+            rear_wheels: vec![n_wheels - 1],
+            wheel_offsets_m: (0..n_wheels).map(|j| -(j as f64)).collect(),
+            window_front_m: (f64::NEG_INFINITY, f64::INFINITY),
+            bridge_bands: vec![],
+            time_step_s: 1.0,
+        })
+    }
+
+    fn sample(t: f64, contact: &[f64]) -> Sample<'_> {
+        Sample {
+            t_s: t,
+            front_wheel_m: 10.0 * t,
+            car_body: &[],
+            rail: (0.0, 0.0),
+            bridge: &[],
+            contact_n: contact,
+            wheel_load_n: contact,
+        }
+    }
+
+    #[test]
+    fn contact_loss_is_the_union_over_wheels_of_the_time_in_tension() {
+        // Wheel 0 goes from -1 to +1 (in tension for the first half), wheel 1 from +1 to
+        // -1 (the second half): together the whole second, and it starts at t = 0.
+        let mut r = recorder(2);
+        r.record(&sample(0.0, &[1.0, 1.0]));
+        r.record(&sample(1.0, &[-1.0, 1.0]));
+        r.record(&sample(2.0, &[1.0, -1.0]));
+        let p = r.finish();
+        // 0.5 s (wheel 0, 0.5-1.0) + 1 s (wheel 0 until 1.5 s, wheel 1 from 1.5 s).
+        assert!((p.contact_loss_s - 1.5).abs() < 1e-12, "{}", p.contact_loss_s);
+        let first = p.first_contact_loss.unwrap();
+        assert_eq!(first.wheel, 0);
+        assert!((first.t_s - 0.5).abs() < 1e-12 && (first.x_m - 5.0).abs() < 1e-12, "{first:?}");
+        // One wheel in tension for a quarter of a step.
+        let mut r = recorder(1);
+        r.record(&sample(0.0, &[3.0]));
+        r.record(&sample(1.0, &[-1.0]));
+        assert!((r.finish().contact_loss_s - 0.25).abs() < 1e-12);
     }
 }

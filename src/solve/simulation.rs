@@ -186,7 +186,8 @@ impl<'a> PreparedCase<'a> {
             let off = c.offset_from_front_m;
             let (e, xi) = mesh.locate(front_m + off);
             let imposed_acc_ms2 = imposed_at.map_or(0.0, |(t, dt)| {
-                // Before the start the vehicle stands still where it starts.
+                // The widest window reaches back Δt from a solve time of at least Δt, so it
+                // never starts before t = 0; the clamp only guards that.
                 let rate = |t: f64| {
                     let t = t.max(0.0);
                     run.speed_at(t) * irr.profile_at(x_start + run.distance_at(t) + off).slope

@@ -445,11 +445,30 @@ fn culprit_key(
     if let Some(d) = dotted.iter().find(|d| locate_parameter(map, d, file).is_some()) {
         return Some(d.clone());
     }
+    // A value the file does not set (the preset's time step) refused because of values it
+    // does set (a speed axis): point at those.
+    let drivers: Vec<&str> = dotted
+        .iter()
+        .flat_map(|d| DRIVERS.iter().filter(move |(p, _)| p == d).flat_map(|(_, ds)| ds.iter().copied()))
+        .collect();
+    if let Some(key) = drivers.iter().find_map(|d| set_by(d, assignments)) {
+        return Some(key);
+    }
+    if let Some(d) = drivers.iter().find(|d| locate_parameter(map, d, file).is_some()) {
+        return Some(d.to_string());
+    }
     match &dotted[..] {
         [one] if !one.contains(' ') => Some(one.clone()),
         _ => None,
     }
 }
+
+/// Parameters whose allowed values depend on others: the time step a case may use
+/// depends on its speed, acceleration, mesh and advance per step.
+const DRIVERS: [(&str, [&str; 4]); 1] = [(
+    "run.time_step_s",
+    ["run.speed_m_per_s", "run.max_advance_per_step", "run.element_length_m", "run.acceleration_m_per_s2"],
+)];
 
 /// The axis or case entry among `assignments` that sets model parameter `dotted`.
 fn set_by(dotted: &str, assignments: &[(String, AxisValue)]) -> Option<String> {
