@@ -89,10 +89,11 @@ fn unrepresentable(v: &toml::Value, path: &mut Vec<Seg>, report: &mut Report) {
     }
 }
 
-/// The paths of the values (not tables) in `v`.
+/// The paths of the values (not tables) in `v`; a table naming a variant (`scheme`,
+/// `kind`) is one value, since its fields only mean something together.
 fn leaf_paths(v: &Value, path: &mut Vec<Seg>, out: &mut Vec<Vec<Seg>>) {
     match v {
-        Value::Object(map) if !map.is_empty() => {
+        Value::Object(map) if !map.is_empty() && !VARIANT_TAGS.iter().any(|t| map.contains_key(*t)) => {
             for (k, item) in map {
                 path.push(Seg::Key(k.clone()));
                 leaf_paths(item, path, out);
