@@ -253,3 +253,18 @@ fn every_integrator_form_the_docs_show_loads_from_base() {
     assert_eq!(load("run.integrator = { scheme = \"average_acceleration\" }"), Integrator::AverageAcceleration);
     assert_eq!(load("run.integrator.gamma = 0.6"), Integrator::DampedNewmark { gamma: 0.6 });
 }
+
+#[test]
+fn the_summary_says_how_the_cases_start() {
+    let dir = common::scratch("verdicts", "initial-state");
+    let text = common::small_study("rest", "[[case]]\nname = \"still\"\n[[case]]\nname = \"settled\"\n")
+        .replace("[base]\n", "[base]\nrun.initial_state = \"rest\"\n");
+    let s = dir.join("rest.toml");
+    std::fs::write(&s, text).unwrap();
+    let out = dir.join("out");
+    let o = vtb(&["run", s.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", err(&o));
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(summary.contains("Each case starts at rest in the unloaded position"), "{summary}");
+    assert!(!summary.contains("static equilibrium"), "{summary}");
+}

@@ -109,6 +109,7 @@ fn write_results(
     let violations = bounds::check_bounds(&table, study.bounds());
     let models: Vec<crate::model::Case> = cases.iter().map(|c| c.case.clone()).collect();
     let peak_window = summary::peak_window_words(&models);
+    let initial_state = summary::initial_state_words(&models);
     let lost: Vec<&str> = cases
         .iter()
         .filter(|c| {
@@ -134,6 +135,7 @@ fn write_results(
         wall_s: run.wall_s,
         threads: run.threads,
         peak_window: &peak_window,
+        initial_state: &initial_state,
         shard: run.shard,
     };
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);

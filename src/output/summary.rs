@@ -21,8 +21,23 @@ pub struct SummaryHeader<'a> {
     pub threads: usize,
     /// Which part of each run the peaks come from, in words.
     pub peak_window: &'a str,
+    /// How the cases start, in words.
+    pub initial_state: &'a str,
     /// `(I, N)` when the table is shard I of N of the study.
     pub shard: Option<(usize, usize)>,
+}
+
+/// How `cases` start, in words.
+pub fn initial_state_words(cases: &[crate::model::Case]) -> String {
+    use crate::model::run::InitialState;
+    let rest = cases.iter().filter(|c| c.run.initial_state == InitialState::Rest).count();
+    let equilibrium = "from the static equilibrium of the vehicle standing on the track (no start-up transient)";
+    let at_rest = "at rest in the unloaded position, the wheel loads applied at once (run.initial_state = \"rest\")";
+    match rest {
+        0 => format!("Each case starts {equilibrium}."),
+        r if r == cases.len() => format!("Each case starts {at_rest}."),
+        r => format!("{} cases start {equilibrium}; {r} start {at_rest}.", cases.len() - r),
+    }
 }
 
 /// The peak windows of `cases` in words: one sentence if all cases share it.
@@ -81,14 +96,14 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
     }
     let _ = writeln!(
         s,
-        "{n} cases, {} failed, in {:.1} s on {} threads. Each case starts from the static equilibrium of the \
-         vehicle standing on the track (no start-up transient). Peaks: displacement = largest downward value, \
+        "{n} cases, {} failed, in {:.1} s on {} threads. {} Peaks: displacement = largest downward value, \
          acceleration = largest absolute value. {} The time with a wheel in tension (`contact_loss_s`) is counted \
          over the whole run. `bridge_acc_en_ms2` is the deck acceleration with the content above the EN 1990 A2 \
          band removed (A2.4.4.2.1: max(30 Hz, 1.5 n0, n3), the mode at the cut-off kept; zero-phase).\n",
         failed.len(),
         head.wall_s,
         head.threads,
+        head.initial_state,
         head.peak_window
     );
     if n <= TABLE_LAYOUT_MAX_CASES {

@@ -61,10 +61,12 @@ impl PeakTable {
             };
             columns.push((name.clone(), data));
         }
-        let peaks: Vec<Option<&crate::output::CasePeaks>> = cases
-            .iter()
-            .map(|c| outcomes.iter().find(|o| o.index == c.index).and_then(|o| o.result.as_ref().ok()))
-            .collect();
+        // Each case's outcome, found through a map: a scan per case is quadratic at the
+        // 100,000-case limit.
+        let by_index: std::collections::HashMap<usize, &CaseOutcome> = outcomes.iter().map(|o| (o.index, o)).collect();
+        let outcome_of = |c: &StudyCase| by_index.get(&c.index).copied();
+        let peaks: Vec<Option<&crate::output::CasePeaks>> =
+            cases.iter().map(|c| outcome_of(c).and_then(|o| o.result.as_ref().ok())).collect();
         let finite = |v: f64| v.is_finite().then_some(v);
         for col in PEAK_COLUMNS {
             columns.push((
@@ -118,7 +120,7 @@ impl PeakTable {
         }
         let status_message: Vec<(String, String)> = cases
             .iter()
-            .map(|c| match outcomes.iter().find(|o| o.index == c.index).map(|o| &o.result) {
+            .map(|c| match outcome_of(c).map(|o| &o.result) {
                 Some(Ok(peaks)) => {
                     let mut texts: Vec<String> = peaks.contact_loss_note().into_iter().collect();
                     texts.extend(c.warnings.iter().map(|w| w.to_string()));
