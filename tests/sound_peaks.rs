@@ -22,12 +22,17 @@ fn peaks(case: &Case) -> CasePeaks {
     simulate(case, &SimulationOptions::default()).unwrap().peaks
 }
 
-/// The speed sweep's dip case at `speed` (studies/speed-sweep.toml: paper preset, half an
-/// element per step), its dip centred at `centre_m`.
+/// The speed sweep's dip case at `speed` (paper preset, half an element per step, the
+/// sweep's setting when the issue was filed), its dip centred at `centre_m`.
 fn sweep_dip(speed: f64, centre_m: f64) -> Case {
+    sweep_dip_at(speed, centre_m, 0.5)
+}
+
+/// The same at `advance` element lengths per step (studies/speed-sweep.toml now: 0.125).
+fn sweep_dip_at(speed: f64, centre_m: f64, advance: f64) -> Case {
     let mut c = paper_case(PaperType::Dip);
     c.run.speed_m_per_s = speed;
-    c.run.max_advance_per_step = Some(0.5);
+    c.run.max_advance_per_step = Some(advance);
     c.irregularities.dips[0].centre_m = centre_m;
     c
 }
@@ -37,9 +42,10 @@ fn a_micrometre_move_of_the_dip_changes_no_peak_by_a_percent() {
     // At these speeds every wheel lands exactly on a dip end at a step when the dip is
     // centred at 60 m (front wheel from 25 m, v dt = 0.125 m): the setting in which
     // sampling the curvature at the step ends moved the deck acceleration by up to 33 %.
-    for speed in [40.0, 62.0, 75.0] {
-        let a = peaks(&sweep_dip(speed, 60.0));
-        let b = peaks(&sweep_dip(speed, 60.000001));
+    // The same holds at the sweep's present eighth of an element (v dt = 31.25 mm).
+    for (speed, advance) in [(40.0, 0.5), (62.0, 0.5), (75.0, 0.5), (62.0, 0.125)] {
+        let a = peaks(&sweep_dip_at(speed, 60.0, advance));
+        let b = peaks(&sweep_dip_at(speed, 60.000001, advance));
         for col in PEAK_COLUMNS {
             let (x, y) = ((col.value)(&a), (col.value)(&b));
             let scale = x.abs().max(y.abs());
@@ -47,7 +53,7 @@ fn a_micrometre_move_of_the_dip_changes_no_peak_by_a_percent() {
             let floor = if col.name == "contact_loss_s" { 1e-5 } else { 1e-12 };
             assert!(
                 (x - y).abs() <= 0.01 * scale + floor,
-                "{speed} m/s, {}: {x} with the dip at 60 m, {y} at 60.000001 m",
+                "{speed} m/s, {advance} elements per step, {}: {x} with the dip at 60 m, {y} at 60.000001 m",
                 col.name
             );
         }
