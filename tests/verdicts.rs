@@ -130,6 +130,8 @@ fn every_subcommand_exits_2_on_bad_input() {
         vec!["plot", table.to_str().unwrap(), "--x", "speed_ms", "--y", "no_such_column"],
         vec!["run", s, "--threads", "100000"],
         vec!["run", s, "--out", csv.to_str().unwrap()],
+        // A filesystem that refuses new folders (sysfs; read-only to everyone).
+        vec!["run", s, "--out", "/sys/vtb-verdicts-out"],
         vec!["simulate", s, "--case", "0", "--out", csv.to_str().unwrap()],
         vec!["merge", "/no/such/part", "--out", merged.to_str().unwrap()],
         vec!["slurm", "/no/such/study.toml", "--shards", "2", "--dry-run"],
