@@ -165,3 +165,11 @@ fn the_dip_shift_does_not_matter_with_wilson_theta_either() {
         }
     }
 }
+
+#[test]
+fn the_whole_run_window_draws_no_window_warning() {
+    let mut case = paper_case(PaperType::Smooth);
+    case.observation.peak_window = PeakWindow::WholeRun;
+    let warnings = case.validate().unwrap();
+    assert!(warnings.iter().all(|w| w.kind() != "window_opens_at_start"), "{warnings:?}");
+}

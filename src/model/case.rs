@@ -292,7 +292,7 @@ impl Case {
                 ),
             });
         }
-        if window_from < start {
+        if self.observation.peak_window == PeakWindow::Passage && window_from < start {
             warnings.push(Warning::WindowOpensAtStart { window_from_m: window_from, start_m: start });
         }
         let dt = self.run.effective_time_step_s(end - start);

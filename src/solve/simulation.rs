@@ -120,14 +120,16 @@ impl<'a> PreparedCase<'a> {
                 probe(Layer::Bridge(k), e, xi)
             })
             .collect();
+        // One band per beam (a continuous beam's needs an eigen-solve), then one per point.
         let beams = case.layout.beams();
+        let beam_bands: Vec<_> =
+            beams.iter().map(|b| crate::model::case::acceleration_band(&case.layout.spans[b.clone()])).collect();
         let bridge_bands = case
             .bridge_points_m()
             .into_iter()
             .map(|x| {
                 let k = case.layout.span_at(x).expect("validated bridge point");
-                let beam = beams.iter().find(|b| b.contains(&k)).expect("every span is on a beam");
-                crate::model::case::acceleration_band(&case.layout.spans[beam.clone()])
+                beam_bands[beams.iter().position(|b| b.contains(&k)).expect("every span is on a beam")]
             })
             .collect();
         Ok(Self {
