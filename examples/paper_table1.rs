@@ -3,18 +3,13 @@
 //! Run: `cargo run --release --example paper_table1`
 //!
 //! Peaks over the bridge passage (the default peak window), as `vtb run` reports them.
-use vtb::model::preset::{IrregularityKind, paper_case};
+use vtb::model::preset::{IrregularityKind, PAPER_TABLE1, paper_case};
 use vtb::response::CasePeaks;
 use vtb::{SimulationOptions, simulate};
 
 /// Table 1 of the paper, per type: car mm, car m/s², rail mm, rail m/s², bridge mm,
-/// bridge m/s², front contact kN.
-const PAPER: [[f64; 7]; 4] = [
-    [2.2280, 0.0196, 2.4070, 7.3160, 2.1170, 0.0447, 135.30],
-    [2.2280, 0.0249, 2.6860, 21.8800, 2.1170, 0.3460, 138.30],
-    [2.6330, 0.0237, 3.4690, 8.0260, 2.6770, 0.1058, 135.40],
-    [2.6330, 0.0237, 3.7800, 27.1800, 2.6780, 0.4043, 139.60],
-];
+/// bridge m/s², front contact kN (the preset module holds the printed values).
+const PAPER: [[f64; 7]; 4] = [PAPER_TABLE1[0].1, PAPER_TABLE1[1].1, PAPER_TABLE1[2].1, PAPER_TABLE1[3].1];
 const ROWS: [&str; 7] = [
     "Car body displacement (mm)",
     "Car body acceleration (m/s²)",

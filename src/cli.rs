@@ -1,6 +1,6 @@
 //! The command line (a contract: DESIGN.md section 4). Definitions only; no physics.
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
@@ -37,9 +37,8 @@ pub enum Command {
         /// Expand and validate the study, print the cases, run nothing.
         #[arg(long)]
         dry_run: bool,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
+        #[command(flatten)]
+        verdict: VerdictArgs,
     },
     /// Time histories of cases of a study: Parquet and CSV per case, and one chart per
     /// signal (PNG and SVG) with the cases overlaid and each peak marked.
@@ -93,6 +92,8 @@ pub enum Command {
         /// The study file whose [[bound]] entries to apply.
         #[arg(long)]
         bounds: PathBuf,
+        #[command(flatten)]
+        verdict: VerdictArgs,
     },
     /// Write a Slurm job array that runs the study in shards, and a merge job that runs
     /// after it; with --submit, submit both.
@@ -125,7 +126,47 @@ pub enum Command {
         dirs: Vec<PathBuf>,
         #[arg(long)]
         out: PathBuf,
+        #[command(flatten)]
+        verdict: VerdictArgs,
     },
+}
+
+/// How a command that checks bounds reports its verdict (`run`, `check`, `merge`).
+///
+/// Every such command ends with one line per bound (the column, the bound, how many cases
+/// break it, the worst case and its value) and a one-line verdict, on stderr.
+#[derive(Debug, Clone, Default, Args)]
+pub struct VerdictArgs {
+    /// Print only the one-line verdict and errors: no progress bar, warnings or
+    /// per-bound lines.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the verdict as JSON on stdout: outcome, exit code, bounds, violations with
+    /// case names and values, failed cases, warnings, output paths (README,
+    /// "Machine-readable verdicts").
+    #[arg(long)]
+    pub json: bool,
+    /// Write a JUnit XML report to FILE: one test case per bound that holds and per
+    /// (bound, case) that does not, one per failed case.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Turn warnings (time step, frequency band, contact loss, ...) into exit 3 when the
+    /// run would otherwise pass.
+    #[arg(long)]
+    pub deny_warnings: bool,
+}
+
+impl Command {
+    /// Whether the command was asked for a JSON verdict (then even a usage error is
+    /// printed as JSON on stdout).
+    pub fn wants_json(&self) -> bool {
+        match self {
+            Command::Run { verdict, .. } | Command::Check { verdict, .. } | Command::Merge { verdict, .. } => {
+                verdict.json
+            }
+            _ => false,
+        }
+    }
 }
 
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {

@@ -4,12 +4,16 @@ use vtb::app::EXIT_USAGE;
 
 fn main() -> ExitCode {
     let cli = vtb::cli::Cli::parse();
+    let json = cli.command.wants_json();
     match vtb::app::execute(cli.command) {
         Ok(code) => code,
         Err(e) => {
             // A failed case or a bound is an exit code of its own (1, 3), returned as Ok;
             // every error is the input's or the system's: usage, invalid input, I/O (2).
             eprintln!("error: {e:#}");
+            if json {
+                println!("{}", vtb::report::verdict::error_json(&format!("{e:#}"), EXIT_USAGE));
+            }
             ExitCode::from(EXIT_USAGE)
         }
     }

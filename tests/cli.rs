@@ -65,7 +65,13 @@ fn run_writes_every_output_and_exits_0() {
     assert_eq!(manifest["threads"], 2);
     assert!(manifest["study"].as_str().unwrap().contains("name = \"tiny\""));
     let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
-    assert!(summary.contains("| response | 0 | 1 | 2 | 3 |"), "{summary}");
+    // Grid cases are named from what they set, so that the `case` column is text.
+    assert!(
+        summary.contains(
+            "| response | smooth speed_kmh=100 | smooth speed_kmh=150 | dip speed_kmh=100 | dip speed_kmh=150 |"
+        ),
+        "{summary}"
+    );
 
     // Parquet read back equals the CSV, and both equal the peaks computed in memory.
     let parquet = ParquetReader::new(std::fs::File::open(out.join("peaks.parquet")).unwrap()).finish().unwrap();
@@ -101,7 +107,12 @@ fn bound_exceeded_exits_3_and_names_the_case() {
     let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code(&o), 3);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bound exceeded: case 0: bridge_disp_mm = ") && err.contains("> max = 0.01"), "{err}");
+    // One line per bound: the bound, how many cases break it, the worst case; then the verdict.
+    assert!(err.contains("bound bridge_disp_mm <= 0.01: EXCEEDED in 4 of 4 cases, worst "), "{err}");
+    assert!(
+        err.lines().last().unwrap().starts_with("verdict: FAIL (bounds) (exit 3): tiny: 4 cases, 0 of 1 bounds held"),
+        "{err}"
+    );
     assert!(out.join("peaks.parquet").is_file(), "the tables are still written");
     // `vtb check` on the table gives the same verdict, and 0 with a loose bound.
     let table = out.join("peaks.parquet");
@@ -161,7 +172,7 @@ fn a_failing_case_becomes_a_failed_row_and_exit_1() {
     let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(code(&o), 1, "{err}");
-    assert!(err.contains("failed: case 1:") && err.contains("singular"), "{err}");
+    assert!(err.contains("failed: case void void_start_m=0 void_length_m=60:") && err.contains("singular"), "{err}");
     let parquet = ParquetReader::new(std::fs::File::open(out.join("peaks.parquet")).unwrap()).finish().unwrap();
     let status: Vec<Option<&str>> = parquet.column("status").unwrap().str().unwrap().iter().collect();
     assert_eq!(status, vec![Some("ok"), Some("failed")]);

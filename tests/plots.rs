@@ -88,7 +88,11 @@ fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
     // Cases 1 (smooth, 25 m/s) and 4 (dip, 25 m/s), overlaid.
     vtb(&["simulate", study.to_str().unwrap(), "--case", "1", "--case", "4", "--out", hist.to_str().unwrap()]);
 
-    for (row, name) in [(1usize, "1"), (4, "4")] {
+    // Case names hold spaces (`smooth speed_ms=25`); their files have `_` in their place.
+    let labels: Vec<String> = table.column("case").unwrap().str().unwrap().iter().map(|v| v.unwrap().into()).collect();
+    let names: Vec<String> = labels.iter().map(|l| l.replace(' ', "_")).collect();
+    for row in [1usize, 4] {
+        let name = &names[row];
         let h = frame(&hist.join(format!("{name}.parquet")));
         let csv = std::fs::read_to_string(hist.join(format!("{name}.csv"))).unwrap();
         assert_eq!(csv.lines().count(), h.height() + 1, "CSV and Parquet hold the same rows");
@@ -126,7 +130,8 @@ fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
         let svg = std::fs::read_to_string(hist.join(format!("{signal}.svg"))).unwrap();
         assert_eq!(svg_size(&svg), (WIDTH_PX, HEIGHT_PX), "{signal}.svg");
         let texts: Vec<&str> = svg.lines().map(str::trim).collect();
-        assert!(svg.contains("time [s]") && texts.contains(&"1") && texts.contains(&"4"), "axis label and legend");
+        let legend = |row: usize| texts.iter().any(|t| *t == labels[row]);
+        assert!(svg.contains("time [s]") && legend(1) && legend(4), "axis label and legend");
     }
     let contact = std::fs::read_to_string(hist.join("contact_front.svg")).unwrap();
     let front_max = column(&table, "contact_front_max_kn")[4];
@@ -136,7 +141,7 @@ fn histories_hold_the_peaks_of_the_table_and_every_chart_is_drawn() {
     let alone = dir.join("alone");
     vtb(&["simulate", study.to_str().unwrap(), "--case", "1", "--out", alone.to_str().unwrap()]);
     assert_ne!(
-        std::fs::read(alone.join("1_contact_front.png")).unwrap(),
+        std::fs::read(alone.join(format!("{}_contact_front.png", names[1]))).unwrap(),
         std::fs::read(hist.join("contact_front.png")).unwrap()
     );
 }

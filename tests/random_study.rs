@@ -58,8 +58,21 @@ fn samples_statistics_and_a_bound_on_a_statistic() {
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
     let (one, two) = (run(&dir, "1"), run(&dir, "2"));
     assert_eq!(one.status.code(), Some(3), "{}", String::from_utf8_lossy(&one.stderr));
+    // Quiet: the verdict line alone; without --quiet, the bound's line names the worst row.
     let stderr = String::from_utf8_lossy(&two.stderr);
-    assert!(stderr.contains("car_body_acc_ms2_p95") && stderr.contains("speed_ms=60"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("verdict: FAIL (bounds) (exit 3)"), "{stderr}");
+    let check = Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args([
+            "check",
+            dir.join("out2/peaks.parquet").to_str().unwrap(),
+            "--bounds",
+            dir.join("s.toml").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&check.stderr);
+    assert!(stderr.contains("bound p95(car_body_acc_ms2) <= ") && stderr.contains("speed_ms=60"), "{stderr}");
     for f in ["peaks.csv", "stats.csv"] {
         let a = std::fs::read(dir.join("out1").join(f)).unwrap();
         let b = std::fs::read(dir.join("out2").join(f)).unwrap();

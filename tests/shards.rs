@@ -126,14 +126,14 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("shard-9-of-9: no such folder"), "{err}");
-    assert!(err.contains("2 cases are in no part: 1, 4"), "{err}");
+    assert!(err.contains("2 cases are in no part: speed_ms=22, speed_ms=28"), "{err}");
     assert!(!dir.join("m1/peaks.csv").exists(), "no table from an incomplete merge");
 
     // A part given twice: its cases are doubled, an input error (exit 2).
     let o = merge(&[parts[0].clone(), parts[1].clone(), parts[2].clone(), parts[1].clone()], &dir.join("m2"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("case 1 is in") && err.contains("case 4 is in"), "{err}");
+    assert!(err.contains("case speed_ms=22 is in") && err.contains("case speed_ms=28 is in"), "{err}");
 
     // A part of another study (one parameter changed) is refused.
     let other = dir.join("other.toml");

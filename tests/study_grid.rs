@@ -80,7 +80,10 @@ values = [20, 30, 40]
     );
     let s = study(&text).unwrap();
     let names: Vec<&str> = s.cases.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["a/0", "a/1", "a/2", "b/0", "b/1", "b/2"]);
+    assert_eq!(
+        names,
+        ["a speed_ms=20", "a speed_ms=30", "a speed_ms=40", "b speed_ms=20", "b speed_ms=30", "b speed_ms=40"]
+    );
     assert_eq!(s.cases[4].case.irregularities.voids[0].length_m, 0.5);
     assert_eq!(s.cases[4].values[1], Some(AxisValue::Number(0.5)));
     assert_eq!(s.cases[1].values[1], None);

@@ -64,7 +64,7 @@ fn edited(table: &Path, dir: &Path, name: &str, edit: impl Fn(&mut vtb::report::
     edit(&mut t);
     let out = dir.join(name);
     std::fs::create_dir_all(&out).unwrap();
-    write_tables(&out, &t).unwrap();
+    write_tables(&out, &t, &Default::default()).unwrap();
     out.join("peaks.parquet")
 }
 

@@ -1,26 +1,51 @@
 //! `vtb check`: a study's bounds on a table that exists.
 
-use super::{exit_for, load};
+use super::{load, report_verdict, study_warnings};
+use crate::cli::VerdictArgs;
+use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::{bounds::check_bounds, parquet::read_parquet};
 use anyhow::Result;
 use std::path::Path;
 use std::process::ExitCode;
 
-pub(super) fn check_command(table_path: &Path, study_path: &Path) -> Result<ExitCode> {
-    let study = load(study_path)?;
+pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &VerdictArgs) -> Result<ExitCode> {
+    let study = load(study_path, true)?;
     let table = read_parquet(table_path)?;
     let mut violations = check_bounds(&table, study.bounds());
-    if let Some(stats) = crate::report::stats::statistics_table(&table, &study.columns) {
-        violations.extend(crate::report::bounds::check_statistic_bounds(&stats, study.bounds()));
+    let stats = crate::report::stats::statistics_table(&table, &study.columns);
+    if let Some(stats) = &stats {
+        violations.extend(crate::report::bounds::check_statistic_bounds(stats, study.bounds()));
     }
-    let failed = table.failed_rows();
-    eprintln!(
-        "{}: {} rows, {} failed, {} bounds, {} violations",
-        table_path.display(),
-        table.n_rows(),
-        failed.len(),
-        study.bounds().len(),
-        violations.len()
-    );
-    exit_for(&table, &failed, &violations)
+    if !args.quiet {
+        eprintln!(
+            "{}: {} rows, {} failed, {} bounds, {} violations",
+            table_path.display(),
+            table.n_rows(),
+            table.failed_rows().len(),
+            study.bounds().len(),
+            violations.len()
+        );
+    }
+    // The study's warnings are the table's only when the table is that study's (its
+    // Parquet metadata says so); a study given for its bounds alone warns of nothing here.
+    let meta = crate::report::parquet::read_parquet_metadata(table_path)?;
+    let fingerprint = meta.iter().find(|(k, _)| k == crate::report::parquet::META_FINGERPRINT).map(|(_, v)| v);
+    let same_study = fingerprint.is_some_and(|f| *f == crate::study::fingerprint::study_fingerprint(&study));
+    let warnings = if same_study { study_warnings(&study) } else { vec![] };
+    if !args.quiet {
+        for w in &warnings {
+            eprintln!("warning: {}", w.line());
+        }
+    }
+    let mut verdict = Verdict::new(VerdictInputs {
+        study: &study.name,
+        table: &table,
+        stats: stats.as_ref(),
+        bounds: study.bounds(),
+        violations: &violations,
+        warnings: &warnings,
+        deny_warnings: args.deny_warnings,
+    });
+    verdict.outputs.insert("table".into(), table_path.display().to_string());
+    report_verdict(&mut verdict, args, 0.0)
 }

@@ -97,7 +97,7 @@ fn common_study(parts: &[Part]) -> Result<Study> {
     Ok(study)
 }
 
-pub(super) fn merge_command(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
+pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::VerdictArgs) -> Result<ExitCode> {
     // A part that is missing or unfinished is named, and its cases are found missing below.
     let (parts, unusable) = read_parts(dirs)?;
     let study = common_study(&parts)?;
@@ -168,5 +168,5 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path) -> Result<ExitCode> {
         eprintln!("note: {u} (all its cases are in the other parts)");
     }
     eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
-    write_results(&folder, &study, &study.cases, &outcomes, &facts)
+    write_results(&folder, &study, &study.cases, &outcomes, &facts, args, vec![])
 }

@@ -14,8 +14,11 @@ mod simulate;
 mod slurm;
 
 use crate::cli::Command;
+use crate::cli::VerdictArgs;
+use crate::report::StudyFolder;
+use crate::report::verdict::{Verdict, VerdictInputs};
+use crate::report::warnings::{WarningNote, case_warnings, shared_warnings};
 use crate::report::write::{self, TableFacts};
-use crate::report::{StudyFolder, bounds::Violation, table::PeakTable};
 use crate::response::CaseOutcome;
 use crate::study::{Problem, Study, StudyCase, StudyError};
 use anyhow::{Context, Result, bail};
@@ -40,68 +43,114 @@ pub struct UsageError(#[from] pub StudyError);
 /// `Err` is a usage error or an I/O problem (exit 2).
 pub fn execute(command: Command) -> Result<ExitCode> {
     match command {
-        Command::Run { study, out, threads, shard, dry_run, quiet, resume } => {
-            run::run_command(&study, run::RunArgs { out, threads, shard, dry_run, quiet, resume })
+        Command::Run { study, out, threads, shard, dry_run, verdict, resume } => {
+            run::run_command(&study, run::RunArgs { out, threads, shard, dry_run, verdict, resume })
         }
         Command::Simulate { study, cases, out } => simulate::simulate_command(&study, &cases, out),
         Command::Plot { table, x, y, by, out, bounds } => plot::plot_command(&table, &x, &y, &by, out, bounds),
         Command::Profile { study, case, out } => profile::profile_command(&study, &case, &out),
-        Command::Check { table, bounds } => check::check_command(&table, &bounds),
-        Command::Merge { dirs, out } => merge::merge_command(&dirs, &out),
+        Command::Check { table, bounds, verdict } => check::check_command(&table, &bounds, &verdict),
+        Command::Merge { dirs, out, verdict } => merge::merge_command(&dirs, &out, &verdict),
         Command::Slurm { study, out, resources, submit, dry_run } => {
             slurm::slurm_command(&study, out, resources, submit, dry_run)
         }
     }
 }
 
-/// Loads a study file and prints each kind of warning about its cases once.
-fn load(path: &Path) -> Result<Study> {
+/// Loads a study file and prints each kind of warning about its cases once (unless
+/// `quiet`).
+fn load(path: &Path, quiet: bool) -> Result<Study> {
     let study = Study::load(path).map_err(UsageError)?;
-    // Each kind of warning once, with the first case it concerns and how many it does.
-    let mut kinds: Vec<(&'static str, String, usize)> = vec![];
-    for c in &study.cases {
-        for w in c.case.warnings() {
-            match kinds.iter_mut().find(|(k, _, _)| *k == w.kind()) {
-                Some((_, _, n)) => *n += 1,
-                None => kinds.push((w.kind(), format!("{w} (case {}", c.name), 1)),
-            }
+    if !quiet {
+        for note in study_warnings(&study) {
+            eprintln!("warning: {}", note.line());
         }
     }
-    for (_, text, n) in kinds {
-        let others = if n > 1 { format!(" and {} more)", n - 1) } else { ")".into() };
-        eprintln!("warning: {text}{others}");
-    }
     Ok(study)
+}
+
+/// Each kind of warning of the study's cases, once.
+fn study_warnings(study: &Study) -> Vec<WarningNote> {
+    case_warnings(&study.cases, &shared_warnings(&study.cases))
 }
 
 /// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
 pub const EXIT_INTERRUPTED: u8 = 130;
 
-/// Writes the finished table of `cases` into `folder` and reports it: the cases whose
-/// wheels lost contact, the failed cases, the bounds exceeded; returns the exit code.
+/// Writes the finished table of `cases` into `folder` and reports its verdict (the
+/// bounds, the failed cases, the warnings: `args` says where and how); returns the exit
+/// code. `extra_warnings` are the run's own (a journal that could not be written).
 fn write_results(
     folder: &StudyFolder,
     study: &Study,
     cases: &[StudyCase],
     outcomes: &[CaseOutcome],
     facts: &TableFacts,
+    args: &VerdictArgs,
+    extra_warnings: Vec<WarningNote>,
 ) -> Result<ExitCode> {
     let written = write::write_results(folder, study, cases, outcomes, facts)?;
-    let lost = &written.contact_loss_cases;
-    if !lost.is_empty() {
-        let shown: Vec<&str> = lost.iter().take(10).map(String::as_str).collect();
-        eprintln!(
-            "warning: a wheel lost contact (contact force below zero) in {} case(s): {}{}; rigid contact does not \
-             hold past that instant, so their later peaks are outside the model's validity (column contact_loss_s; \
-             bound it with max = 0 to fail such cases)",
-            lost.len(),
-            shown.join(", "),
-            if lost.len() > shown.len() { format!(" and {} more", lost.len() - shown.len()) } else { String::new() }
-        );
+    let mut warnings = written.warnings.clone();
+    warnings.extend(extra_warnings);
+    if !args.quiet {
+        // The cases' own warnings were printed when the study was read.
+        for w in warnings.iter().filter(|w| w.kind == "contact_loss" || w.kind == "journal") {
+            eprintln!("warning: {}", w.line());
+        }
     }
-    let (table, failed, violations) = (&written.table, &written.failed, &written.violations);
-    eprintln!("{} rows, {} failed, {} bound violations", table.n_rows(), failed.len(), violations.len());
-    exit_for(table, failed, violations)
+    let mut verdict = Verdict::new(VerdictInputs {
+        study: &study.name,
+        table: &written.table,
+        stats: written.stats.as_ref(),
+        bounds: study.bounds(),
+        violations: &written.violations,
+        warnings: &warnings,
+        deny_warnings: args.deny_warnings,
+    });
+    let path = |p: std::path::PathBuf| p.display().to_string();
+    let mut outputs = vec![
+        ("folder", path(folder.root().to_path_buf())),
+        ("peaks_parquet", path(folder.peaks_parquet())),
+        ("peaks_csv", path(folder.peaks_csv())),
+        ("summary", path(folder.summary())),
+        ("manifest", path(folder.manifest())),
+    ];
+    if written.stats.is_some() {
+        outputs.push(("stats_parquet", path(folder.root().join("stats.parquet"))));
+    }
+    if facts.charts && folder.plots_dir().is_dir() {
+        outputs.push(("plots", path(folder.plots_dir())));
+    }
+    verdict.outputs.extend(outputs.into_iter().map(|(k, v)| (k.to_string(), v)));
+    report_verdict(&mut verdict, args, facts.wall_s)
+}
+
+/// Prints the verdict (each bound's line and the verdict line on stderr; with `--json`
+/// the document on stdout), writes the `--junit` report; the exit code.
+fn report_verdict(verdict: &mut Verdict, args: &VerdictArgs, time_s: f64) -> Result<ExitCode> {
+    if let Some(file) = &args.junit {
+        crate::report::atomic::write_text(file, &verdict.to_junit(time_s))
+            .with_context(|| format!("cannot write the JUnit report {}", file.display()))?;
+        verdict.outputs.insert("junit".into(), file.display().to_string());
+    }
+    const SHOWN_FAILED: usize = 20;
+    for f in verdict.failed_cases.iter().take(if args.quiet { 1 } else { SHOWN_FAILED }) {
+        eprintln!("failed: case {}: {}", f.case, f.message);
+    }
+    let hidden = verdict.failed_cases.len().saturating_sub(if args.quiet { 1 } else { SHOWN_FAILED });
+    if hidden > 0 {
+        eprintln!("failed: {hidden} more case(s) (summary.md lists them all)");
+    }
+    if !args.quiet {
+        for b in &verdict.bounds {
+            eprintln!("{}", b.line());
+        }
+    }
+    eprintln!("{}", verdict.verdict_line());
+    if args.json {
+        println!("{}", verdict.to_json());
+    }
+    Ok(ExitCode::from(verdict.exit_code))
 }
 
 /// Creates the output folder `dir` (and its parents) if missing; a file in its place is
@@ -134,23 +183,4 @@ fn lock_folder(dir: &Path) -> Result<std::fs::File> {
             Ok(handle)
         }
     }
-}
-
-/// Prints the failed cases and the bounds exceeded; the exit code they give.
-fn exit_for(table: &PeakTable, failed: &[usize], violations: &[Violation]) -> Result<ExitCode> {
-    let labels = table.case_labels();
-    let msgs = table.texts("message").unwrap_or(&[]);
-    for &i in failed {
-        eprintln!("failed: case {}: {}", labels[i], msgs.get(i).cloned().flatten().unwrap_or_default());
-    }
-    for v in violations {
-        eprintln!("bound exceeded: {v}");
-    }
-    Ok(ExitCode::from(if !failed.is_empty() {
-        EXIT_FAILED
-    } else if !violations.is_empty() {
-        EXIT_BOUND
-    } else {
-        EXIT_OK
-    }))
 }

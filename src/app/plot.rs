@@ -20,7 +20,7 @@ pub(super) fn plot_command(
     let dir = table_path.parent().unwrap_or(Path::new("."));
     let folder = StudyFolder::new(dir);
     let study_bounds: Vec<Bound> = match bounds {
-        Some(p) => load(&p)?.bounds().to_vec(),
+        Some(p) => load(&p, true)?.bounds().to_vec(),
         // A table outside a run's folder is drawn without bounds; one whose manifest
         // cannot be read (an older vtb's) says so.
         None if !folder.manifest().exists() => vec![],

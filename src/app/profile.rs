@@ -15,7 +15,7 @@ const ESTIMATE_LENGTH_M: f64 = 16_384.0;
 const SEGMENT_M: f64 = 1024.0;
 
 pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<ExitCode> {
-    let study = load(path)?;
+    let study = load(path, false)?;
     let Some(c) = study.cases.iter().find(|c| c.name == which || c.index.to_string() == which) else {
         let hint = crate::study::source::did_you_mean(which, study.cases.iter().map(|c| c.name.as_str()));
         bail!("{}: no case `{which}`{hint}", path.display());

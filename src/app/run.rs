@@ -18,7 +18,7 @@ pub(super) struct RunArgs {
     pub(super) threads: usize,
     pub(super) shard: Option<(usize, usize)>,
     pub(super) dry_run: bool,
-    pub(super) quiet: bool,
+    pub(super) verdict: crate::cli::VerdictArgs,
     pub(super) resume: bool,
 }
 
@@ -65,7 +65,7 @@ fn thread_count(requested: usize) -> Result<usize> {
 
 pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let n_threads = thread_count(args.threads)?;
-    let study = load(path)?;
+    let study = load(path, args.verdict.quiet)?;
     let shard = shard_of(args.shard)?;
     let cases = match shard {
         Some((i, n)) => crate::run::shard::shard_cases(&study, i, n),
@@ -100,7 +100,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
         .with_context(|| format!("cannot record progress in {}", folder.progress_dir().display()))?;
-    let progress = !args.quiet && std::io::stderr().is_terminal();
+    let progress = !args.verdict.quiet && std::io::stderr().is_terminal();
     let started = std::time::SystemTime::now();
     let t0 = std::time::Instant::now();
     let options = runner::RunOptions {
@@ -112,9 +112,13 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     };
     let report = runner::run_cases(&todo, options)?;
     let wall_s = t0.elapsed().as_secs_f64();
-    if let Some(e) = &report.journal_error {
-        eprintln!("warning: {e}: an interruption now would lose finished cases");
-    }
+    let journal_warning = report.journal_error.as_ref().map(|e| crate::report::warnings::WarningNote {
+        kind: "journal".into(),
+        text: format!("{e}: an interruption now would lose finished cases"),
+        cases: 0,
+        first_case: String::new(),
+        every_case: true,
+    });
     if report.stopped {
         let given_out = (folder != default_folder).then_some(&folder);
         let finished = done.len() + report.outcomes.len();
@@ -138,15 +142,25 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     // a finished run reuses.
     let records: Vec<CaseRecord> = cases.iter().zip(&outcomes).map(|(c, o)| CaseRecord::of(c, o)).collect();
     folder.write_outcomes(&records)?;
-    let code = write_results(&folder, &study, &cases, &outcomes, &facts)?;
+    if !args.verdict.quiet {
+        eprintln!(
+            "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
+            study.name,
+            cases.len(),
+            todo.len() as f64 / wall_s.max(1e-9),
+            folder.root().display()
+        );
+    }
+    let code = write_results(
+        &folder,
+        &study,
+        &cases,
+        &outcomes,
+        &facts,
+        &args.verdict,
+        journal_warning.into_iter().collect(),
+    )?;
     journal::clear(&folder).with_context(|| format!("cannot remove {}", folder.progress_dir().display()))?;
-    eprintln!(
-        "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
-        study.name,
-        cases.len(),
-        todo.len() as f64 / wall_s.max(1e-9),
-        folder.root().display()
-    );
     Ok(code)
 }
 

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBuf>) -> Result<ExitCode> {
-    let study = load(path)?;
+    let study = load(path, false)?;
     let mut chosen = vec![];
     for w in which {
         let Some(c) = study.cases.iter().find(|c| &c.name == w || c.index.to_string() == *w) else {
@@ -22,11 +22,11 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     }
     let out = out.unwrap_or_else(|| StudyFolder::default_for(&study.name, None).histories_dir());
     create_out_dir(&out)?;
-    // File stems of the chosen cases, each once: a generated name `dip/0` and a name
-    // `dip_0` would otherwise write one file.
+    // File stems of the chosen cases, each once: a generated name `dip speed_ms=20` and a
+    // name `dip_speed_ms=20` would otherwise write one file.
     let mut stems: Vec<String> = vec![];
     for c in &chosen {
-        let plain = c.name.replace(['/', '\\'], "_");
+        let plain = c.name.replace(['/', '\\', ' '], "_");
         let stem = if stems.contains(&plain) { format!("{plain}_case{}", c.index) } else { plain };
         stems.push(stem);
     }

@@ -16,7 +16,7 @@ pub(super) fn slurm_command(
     submit: bool,
     dry_run: bool,
 ) -> Result<ExitCode> {
-    let study = load(study_file)?;
+    let study = load(study_file, false)?;
     let out = out.unwrap_or_else(|| StudyFolder::default_for(&study.name, None).root().to_path_buf());
     let job = ArrayJob {
         name: study.name.clone(),

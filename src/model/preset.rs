@@ -118,6 +118,35 @@ pub fn paper_irregularities(kind: IrregularityKind) -> Irregularities {
     Irregularities { dips, voids, random }
 }
 
+/// The paper's printed Table 1 for its four irregularity types, as the peak columns of
+/// vtb's tables that correspond to its rows (DESIGN.md section 3 says which column
+/// matches which row; docs/paper-table1.md why some differ): per type, the values of
+/// [`PAPER_TABLE1_COLUMNS`].
+pub const PAPER_TABLE1: [(IrregularityKind, [f64; 7]); 4] = [
+    (IrregularityKind::Smooth, [2.228, 0.0196, 2.407, 7.316, 2.117, 0.0447, 135.3]),
+    (IrregularityKind::Dip, [2.228, 0.0249, 2.686, 21.88, 2.117, 0.346, 138.3]),
+    (IrregularityKind::Void, [2.633, 0.0237, 3.469, 8.026, 2.677, 0.1058, 135.4]),
+    (IrregularityKind::DipAndVoid, [2.633, 0.0237, 3.78, 27.18, 2.678, 0.4043, 139.6]),
+];
+
+/// The columns of [`PAPER_TABLE1`]'s values, in order: car body, rail and bridge
+/// displacement and acceleration, and the front wheel's largest contact force.
+pub const PAPER_TABLE1_COLUMNS: [&str; 7] = [
+    "car_body_disp_mm",
+    "car_body_acc_ms2",
+    "rail_disp_mm",
+    "rail_acc_ms2",
+    "bridge_disp_mm",
+    "bridge_acc_ms2",
+    "contact_front_max_kn",
+];
+
+/// The paper's Table 1 values for `case` when it is the paper's example of one of the
+/// four types exactly (the preset unchanged): those of [`PAPER_TABLE1_COLUMNS`].
+pub fn paper_table1_values(case: &Case) -> Option<[f64; 7]> {
+    PAPER_TABLE1.iter().find(|(kind, _)| paper_case(*kind) == *case).map(|(_, v)| *v)
+}
+
 /// The paper's example with the given irregularity type.
 pub fn paper_case(kind: IrregularityKind) -> Case {
     Case {

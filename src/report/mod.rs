@@ -7,9 +7,11 @@ pub mod atomic;
 pub mod bounds;
 #[cfg(feature = "plots")]
 pub mod charts;
+pub mod column_meta;
 pub mod en1991;
 pub mod folder;
 pub mod manifest;
+pub mod number;
 #[cfg(feature = "tables")]
 pub mod parquet;
 pub mod record;
@@ -18,6 +20,8 @@ pub mod render;
 pub mod stats;
 pub mod summary;
 pub mod table;
+pub mod verdict;
+pub mod warnings;
 #[cfg(feature = "tables")]
 pub mod write;
 

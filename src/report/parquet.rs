@@ -37,16 +37,57 @@ pub fn from_frame(df: &DataFrame) -> PolarsResult<PeakTable> {
     Ok(PeakTable { columns })
 }
 
-/// Writes `peaks.parquet` and `peaks.csv` into `dir`, each whole or not at all.
-pub fn write_tables(dir: &Path, table: &PeakTable) -> anyhow::Result<()> {
-    write_named_tables(dir, "peaks", table)
+/// The file-level key-value metadata of a table's Parquet file: who wrote it, of which
+/// study, and what each column holds.
+#[derive(Debug, Clone, Default)]
+pub struct TableMetadata {
+    pub study: String,
+    pub study_fingerprint: String,
 }
 
-/// Writes `<stem>.parquet` and `<stem>.csv` into `dir`, each whole or not at all.
-pub fn write_named_tables(dir: &Path, stem: &str, table: &PeakTable) -> anyhow::Result<()> {
+/// Keys of the metadata (README, "Output files").
+pub const META_VERSION: &str = "vtb.version";
+pub const META_STUDY: &str = "vtb.study";
+pub const META_FINGERPRINT: &str = "vtb.study_fingerprint";
+/// A JSON object: column name -> `{"unit": ..., "description": ...}`.
+pub const META_COLUMNS: &str = "vtb.columns";
+
+impl TableMetadata {
+    pub fn of(study: &crate::study::Study) -> Self {
+        Self { study: study.name.clone(), study_fingerprint: crate::study::fingerprint::study_fingerprint(study) }
+    }
+
+    /// The key-value pairs for `table`.
+    pub fn pairs(&self, table: &PeakTable) -> Vec<(String, String)> {
+        use super::column_meta::{describe, unit_of};
+        let columns: serde_json::Map<String, serde_json::Value> = table
+            .columns
+            .iter()
+            .map(|(name, _)| {
+                (name.clone(), serde_json::json!({ "unit": unit_of(name), "description": describe(name) }))
+            })
+            .collect();
+        vec![
+            (META_VERSION.into(), env!("CARGO_PKG_VERSION").into()),
+            (META_STUDY.into(), self.study.clone()),
+            (META_FINGERPRINT.into(), self.study_fingerprint.clone()),
+            (META_COLUMNS.into(), serde_json::Value::Object(columns).to_string()),
+        ]
+    }
+}
+
+/// Writes `peaks.parquet` and `peaks.csv` into `dir`, each whole or not at all.
+pub fn write_tables(dir: &Path, table: &PeakTable, meta: &TableMetadata) -> anyhow::Result<()> {
+    write_named_tables(dir, "peaks", table, meta)
+}
+
+/// Writes `<stem>.parquet` (with `meta`) and `<stem>.csv` into `dir`, each whole or not
+/// at all.
+pub fn write_named_tables(dir: &Path, stem: &str, table: &PeakTable, meta: &TableMetadata) -> anyhow::Result<()> {
     let mut df = to_frame(table)?;
+    let kv = KeyValueMetadata::from_static(meta.pairs(table));
     write_atomically(&dir.join(format!("{stem}.parquet")), |f| {
-        ParquetWriter::new(f).finish(&mut df)?;
+        ParquetWriter::new(f).with_key_value_metadata(Some(kv)).finish(&mut df)?;
         Ok(())
     })?;
     write_atomically(&dir.join(format!("{stem}.csv")), |f| {
@@ -62,6 +103,19 @@ pub fn read_parquet(path: &Path) -> anyhow::Result<PeakTable> {
         .finish()
         .map_err(|e| anyhow::anyhow!("{} is not a peaks table: {e}", path.display()))?;
     Ok(from_frame(&df)?)
+}
+
+/// The file-level key-value metadata of a Parquet file.
+pub fn read_parquet_metadata(path: &Path) -> anyhow::Result<Vec<(String, String)>> {
+    let file = std::fs::File::open(path).map_err(|e| anyhow::anyhow!("cannot open {}: {e}", path.display()))?;
+    let mut reader = ParquetReader::new(file);
+    let meta = reader.get_metadata().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(meta
+        .key_value_metadata()
+        .iter()
+        .flatten()
+        .map(|kv| (kv.key.clone(), kv.value.clone().unwrap_or_default()))
+        .collect())
 }
 
 /// Writes time histories (one column per signal) as `<base>.parquet` and `<base>.csv`.

@@ -77,7 +77,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
         .collect();
     let _ = writeln!(s, "| {} |", head.join(" | "));
     let _ = writeln!(s, "|{}", "---|".repeat(head.len()));
-    let fmt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4}"));
+    let fmt = |v: Option<f64>| super::summary::fmt(v, 4);
     let n = match stats.column("n") {
         Some(ColumnData::Index(v)) => v.clone(),
         _ => vec![],
@@ -86,7 +86,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
         let mut cells: Vec<String> = others
             .iter()
             .map(|p| match stats.column(p) {
-                Some(ColumnData::Number(v)) => fmt(v[r]),
+                Some(ColumnData::Number(v)) => v[r].map_or("-".to_string(), |x| x.to_string()),
                 Some(ColumnData::Text(v)) => v[r].clone().unwrap_or_default(),
                 _ => String::new(),
             })

@@ -69,8 +69,9 @@ pub fn peak_window_words(cases: &[&crate::model::Case]) -> String {
     }
 }
 
-fn fmt(v: Option<f64>) -> String {
-    v.map_or("-".into(), |v| format!("{v:.4}"))
+/// A peak for people: `digits` significant digits, `-` for none.
+pub fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| super::number::significant(v, digits))
 }
 
 /// The summary as Markdown: the header, the peaks (every case as a column for a few
@@ -135,7 +136,7 @@ fn case_columns(table: &PeakTable) -> String {
     let _ = writeln!(s, "|---|{}", "---|".repeat(n));
     for col in PEAK_COLUMNS {
         let values = table.numbers(col.name).unwrap_or(&[]);
-        let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i).copied().flatten())).collect();
+        let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i).copied().flatten(), col.digits)).collect();
         let _ = writeln!(s, "| {} | {} |", col.label, cells.join(" | "));
     }
     let (from, to) = (table.numbers(WINDOW_START).unwrap_or(&[]), table.numbers(WINDOW_END).unwrap_or(&[]));
@@ -170,9 +171,9 @@ fn extremes(table: &PeakTable) -> String {
             s,
             "| {} | {} | {} | {} | {} |",
             col.label,
-            fmt(hi.map(|p| p.1)),
+            fmt(hi.map(|p| p.1), col.digits),
             label(hi),
-            fmt(lo.map(|p| p.1)),
+            fmt(lo.map(|p| p.1), col.digits),
             label(lo)
         );
     }
@@ -187,7 +188,7 @@ fn bounds_section(bounds: &[Bound], violations: &[Violation]) -> String {
         let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).map_or("-".into(), |v| {
             let case = v.case.as_deref().map_or(String::new(), |c| format!(" (case {c})"));
             match v.value() {
-                Some(x) => format!("{x:.4}{case}"),
+                Some(x) => format!("{}{case}", super::number::significant(x, 4)),
                 None => format!("no value{case}"),
             }
         });
@@ -227,4 +228,64 @@ fn describe(table: &PeakTable, i: usize) -> String {
         }
     }
     if parts.is_empty() { labels[i].clone() } else { format!("{} ({})", labels[i], parts.join(", ")) }
+}
+
+/// Beside the paper's printed Table 1: for each row that is the paper's example of one of
+/// its four types exactly (`rows`: the row and the paper's values of
+/// [`PAPER_TABLE1_COLUMNS`]), the paper's value, vtb's and their difference.
+pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
+    use crate::model::preset::PAPER_TABLE1_COLUMNS;
+    if rows.is_empty() {
+        return String::new();
+    }
+    let labels = table.case_labels();
+    let mut s =
+        "\n## Beside the paper's Table 1\n\nThe paper's printed values, vtb's on the same model, mesh and step, and \
+                 their difference (vtb - paper) / paper. Why some rows differ, and what a converged mesh and step \
+                 give: [docs/paper-table1.md](../../docs/paper-table1.md).\n\n"
+            .to_string();
+    let head: Vec<String> = rows.iter().map(|(r, _)| format!("{} paper | vtb | diff", labels[*r])).collect();
+    let _ = writeln!(s, "| response | {} |", head.join(" | "));
+    let _ = writeln!(s, "|---|{}", "---|---|---|".repeat(rows.len()));
+    for (k, name) in PAPER_TABLE1_COLUMNS.iter().enumerate() {
+        let col = PEAK_COLUMNS.iter().find(|c| c.name == *name);
+        let (label, digits) = col.map_or((*name, 4), |c| (c.label, c.digits));
+        let values = table.numbers(name).unwrap_or(&[]);
+        let cells: Vec<String> = rows
+            .iter()
+            .map(|(r, paper)| {
+                let want = paper[k];
+                match values.get(*r).copied().flatten() {
+                    Some(v) => format!(
+                        "{} | {} | {:+.1} %",
+                        super::number::significant(want, 4),
+                        super::number::significant(v, digits),
+                        100.0 * (v - want) / want
+                    ),
+                    None => format!("{} | - | -", super::number::significant(want, 4)),
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {label} | {} |", cells.join(" | "));
+    }
+    s
+}
+
+/// Each kind of warning once: its words, and which cases it concerns.
+pub fn warnings_section(notes: &[super::warnings::WarningNote]) -> String {
+    if notes.is_empty() {
+        return String::new();
+    }
+    let mut s = "\n## Warnings\n\n".to_string();
+    for n in notes {
+        let which = if n.every_case {
+            "every case".to_string()
+        } else if n.cases == 1 {
+            format!("case {}", n.first_case)
+        } else {
+            format!("{} cases, the first {}; the rows of those cases say it in `message`", n.cases, n.first_case)
+        };
+        let _ = writeln!(s, "- {} ({which})", n.text);
+    }
+    s
 }

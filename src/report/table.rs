@@ -3,6 +3,7 @@
 //!
 //! Kept as plain columns here; [`super::parquet`] alone turns it into files.
 
+use super::number::round_time_s;
 use crate::response::columns::PEAK_COLUMNS;
 use crate::response::{CaseOutcome, CasePeaks, Extremes};
 use crate::study::{AxisValue, Param, Study, StudyCase};
@@ -68,12 +69,15 @@ impl PeakTable {
         }
         columns.extend(point_columns(&peaks, &number));
         columns.extend(vehicle_columns(&peaks, &number));
+        // A warning every case of the study has is the study's: given once, in the summary
+        // (computed over the whole study, so that a shard's rows are the study's rows).
+        let study_wide = super::warnings::shared_warnings(&study.cases);
         let (status, message): (Vec<_>, Vec<_>) = cases
             .iter()
             .map(|c| match outcome_of(c).map(|o| &o.result) {
                 Some(Ok(peaks)) => {
                     let mut texts: Vec<String> = peaks.contact_loss_note().into_iter().collect();
-                    texts.extend(c.case.warnings().iter().map(|w| w.to_string()));
+                    texts.extend(c.case.warnings().iter().map(|w| w.to_string()).filter(|w| !study_wide.contains(w)));
                     (Some(STATUS_OK.to_string()), Some(texts.join("; ")))
                 }
                 Some(Err(e)) => (Some(STATUS_FAILED.to_string()), Some(e.clone())),
@@ -82,11 +86,22 @@ impl PeakTable {
             .unzip();
         columns.push(("status".into(), ColumnData::Text(status)));
         columns.push(("message".into(), ColumnData::Text(message)));
+        // Times to the resolution of each case's time step, without float noise.
+        let steps: Vec<f64> = cases.iter().map(|c| c.case.run_time_step_s()).collect();
+        let time = |f: &dyn Fn(&CasePeaks) -> f64| -> ColumnData {
+            ColumnData::Number(
+                peaks
+                    .iter()
+                    .zip(&steps)
+                    .map(|(p, &dt)| p.map(f).filter(|v| v.is_finite()).map(|t| round_time_s(t, dt)))
+                    .collect(),
+            )
+        };
         for col in PEAK_COLUMNS {
-            columns.push((format!("{}_t_s", col.name), number(&|p| Some((col.time)(p)))));
+            columns.push((format!("{}_t_s", col.name), time(&|p| (col.time)(p))));
         }
-        columns.push((WINDOW_START.into(), number(&|p| Some(p.window_start_s))));
-        columns.push((WINDOW_END.into(), number(&|p| Some(p.window_end_s))));
+        columns.push((WINDOW_START.into(), time(&|p| p.window_start_s)));
+        columns.push((WINDOW_END.into(), time(&|p| p.window_end_s)));
         Self { columns }
     }
 

@@ -6,6 +6,7 @@ use super::bounds::{Violation, check_bounds};
 use super::folder::StudyFolder;
 use super::manifest::{Manifest, MergedPart};
 use super::table::PeakTable;
+use super::warnings::{WarningNote, case_warnings, contact_loss_warning, shared_warnings};
 use super::{parquet, summary};
 use crate::response::CaseOutcome;
 use crate::study::{Study, StudyCase, fingerprint::study_fingerprint};
@@ -32,11 +33,15 @@ pub struct TableFacts {
 #[derive(Debug)]
 pub struct Written {
     pub table: PeakTable,
+    /// The statistics over the random-track samples, for a sampled study.
+    pub stats: Option<PeakTable>,
     pub violations: Vec<Violation>,
     /// Rows of cases that failed.
     pub failed: Vec<usize>,
     /// Names of the cases in which a wheel lost contact.
     pub contact_loss_cases: Vec<String>,
+    /// Each kind of warning once (the cases' own, then contact loss), as the summary gives them.
+    pub warnings: Vec<WarningNote>,
 }
 
 /// Writes the table of `cases` (of `study`) with their `outcomes` into `folder`: the
@@ -66,7 +71,9 @@ pub fn write_results(
         .collect();
     let contact_loss_cases: Vec<String> =
         cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.clone()).collect();
-    parquet::write_tables(folder.root(), &table)?;
+    let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
+    warnings.extend(contact_loss_warning(&contact_loss_cases));
+    parquet::write_tables(folder.root(), &table, &super::parquet::TableMetadata::of(study))?;
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
@@ -77,12 +84,20 @@ pub fn write_results(
         shard: facts.shard,
     };
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
+    let paper_rows: Vec<(usize, [f64; 7])> = cases
+        .iter()
+        .enumerate()
+        .filter_map(|(row, c)| crate::model::preset::paper_table1_values(c.case.case()).map(|v| (row, v)))
+        .collect();
+    summary_text.push_str(&summary::paper_section(&table, &paper_rows));
+    summary_text.push_str(&summary::warnings_section(&warnings));
     if let Some(en) = super::en1991::en1991_section(study, cases, &table) {
         summary_text.push_str(&en);
     }
     match &stats {
         Some(stats) => {
-            parquet::write_named_tables(folder.root(), super::stats::STATS_STEM, stats)?;
+            let meta = super::parquet::TableMetadata::of(study);
+            parquet::write_named_tables(folder.root(), super::stats::STATS_STEM, stats, &meta)?;
             summary_text.push_str(&super::stats::summary_section(stats, &study.columns));
         }
         // A folder reused by a study without samples keeps no statistics of an earlier one.
@@ -127,7 +142,7 @@ pub fn write_results(
         wall_time_s: facts.wall_s,
     };
     write_text(&folder.manifest(), &manifest.to_json())?;
-    Ok(Written { table, violations, failed, contact_loss_cases })
+    Ok(Written { table, stats, violations, failed, contact_loss_cases, warnings })
 }
 
 /// Draws the charts against the swept parameters into `plots/`; the summary's section

@@ -17,6 +17,10 @@ pub struct PeakColumn {
     pub needs: Needs,
     /// `vtb run` charts it against each swept parameter (a bounded column is charted too).
     pub charted: bool,
+    /// Significant digits shown in summaries and on the console (the tables keep every
+    /// digit): four for a peak, five for the amplification factor, whose interest is its
+    /// excess over 1.
+    pub digits: usize,
 }
 
 /// What part of the model a peak column reads.
@@ -65,6 +69,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Car body displacement (mm)",
         needs: Needs::CarBody,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "car_body_acc_ms2",
@@ -73,6 +78,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Car body acceleration (m/s²)",
         needs: Needs::CarBody,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "rail_disp_mm",
@@ -81,6 +87,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Rail displacement (mm)",
         needs: Needs::Track,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "rail_acc_ms2",
@@ -89,6 +96,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Rail acceleration (m/s²)",
         needs: Needs::Track,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "bridge_disp_mm",
@@ -97,6 +105,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Bridge displacement, worst observation point (mm)",
         needs: Needs::Bridge,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "bridge_acc_ms2",
@@ -105,6 +114,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Bridge acceleration, worst observation point (m/s²)",
         needs: Needs::Bridge,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "bridge_acc_en_ms2",
@@ -113,6 +123,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Bridge acceleration in the EN 1990 A2 band, worst observation point (m/s²)",
         needs: Needs::Bridge,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "bridge_disp_static_mm",
@@ -121,6 +132,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Bridge static displacement under the same loads, worst observation point (mm)",
         needs: Needs::Bridge,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "bridge_daf",
@@ -129,6 +141,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Dynamic amplification of the bridge displacement, 1 + φ'dyn",
         needs: Needs::Bridge,
         charted: false,
+        digits: 5,
     },
     PeakColumn {
         name: "bridge_end_rotation_rad",
@@ -137,6 +150,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Bridge end rotation, largest over the bearings (rad)",
         needs: Needs::Bridge,
         charted: false,
+        digits: 3,
     },
     PeakColumn {
         name: "contact_front_max_kn",
@@ -145,6 +159,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Contact force front wheel, max (kN)",
         needs: Needs::Nothing,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "contact_front_min_kn",
@@ -153,6 +168,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Contact force front wheel, min (kN)",
         needs: Needs::Nothing,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "contact_rear_max_kn",
@@ -161,6 +177,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Contact force rear wheel, max (kN)",
         needs: Needs::Nothing,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "contact_rear_min_kn",
@@ -169,6 +186,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Contact force rear wheel, min (kN)",
         needs: Needs::Nothing,
         charted: false,
+        digits: 4,
     },
     PeakColumn {
         name: "unloading_ratio",
@@ -177,6 +195,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Unloading ratio, worst wheel",
         needs: Needs::Nothing,
         charted: true,
+        digits: 3,
     },
     PeakColumn {
         name: "contact_loss_s",
@@ -185,6 +204,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Time with a wheel in tension (rigid contact) or off the rail (Hertz), whole run (s)",
         needs: Needs::Nothing,
         charted: false,
+        digits: 3,
     },
     PeakColumn {
         name: "contact_impact_max_kn",
@@ -193,6 +213,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Largest contact force within 20 ms of a wheel landing on the rail (kN)",
         needs: Needs::Nothing,
         charted: true,
+        digits: 4,
     },
     PeakColumn {
         name: "wheel_load_front_max_kn",
@@ -201,6 +222,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         label: "Wheel load front wheel (static + suspension), max (kN)",
         needs: Needs::Nothing,
         charted: false,
+        digits: 4,
     },
 ];
 

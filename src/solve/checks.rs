@@ -100,13 +100,21 @@ pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
 pub struct ValidCase {
     case: Case,
     warnings: Vec<Warning>,
+    /// The run's time step (s).
+    time_step_s: f64,
 }
 
 impl ValidCase {
     /// Checks `case`; the case and its warnings if it can run.
     pub fn new(case: Case) -> Result<Self, ModelError> {
         let warnings = check(&case)?;
-        Ok(Self { case, warnings })
+        let time_step_s = case.time_step_s(RigidVehicle::from_case(&case).wheelbase_m());
+        Ok(Self { case, warnings, time_step_s })
+    }
+
+    /// The run's time step (s).
+    pub fn run_time_step_s(&self) -> f64 {
+        self.time_step_s
     }
 
     pub fn case(&self) -> &Case {

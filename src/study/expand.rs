@@ -274,11 +274,7 @@ fn build_cases(
         for flat in 0..per_entry {
             let index = cases.len() + refused.count;
             let assignments = grid_point(sets, axes, flat);
-            let name = match (entry_name.is_empty(), axes.is_empty()) {
-                (false, true) => entry_name.clone(),
-                (false, false) => format!("{entry_name}/{flat}"),
-                (true, _) => index.to_string(),
-            };
+            let name = grid_case_name(entry_name, &assignments[sets.len()..]);
             let typed: Vec<(Param, AxisValue)> =
                 assignments.iter().map(|a| (a.param.clone(), a.value.clone())).collect();
             let en_integrator = !study_sets_integrator(file);
@@ -305,7 +301,39 @@ fn build_cases(
         }
     }
     report_refusals(refused, cases.len(), file, report);
+    make_names_unique(&mut cases);
     cases
+}
+
+/// A grid case's name, from what it sets: the explicit case's name (if any), then each
+/// axis's value, words alone and numbers as `axis=value`, separated by spaces:
+/// `dip_and_void speed_ms=37`. Never a bare number, so that the `case` column reads as
+/// text everywhere; `base` for the one case of a study without axes or cases.
+fn grid_case_name(entry_name: &str, axis_values: &[Assignment]) -> String {
+    let mut parts: Vec<String> = vec![];
+    if !entry_name.is_empty() {
+        parts.push(entry_name.to_string());
+    }
+    for a in axis_values {
+        let part = match &a.value {
+            AxisValue::Text(t) if t.parse::<f64>().is_err() && !t.contains(' ') && !t.contains('=') => t.clone(),
+            v => format!("{}={v}", a.key),
+        };
+        parts.push(part.replace(super::NAME_FORBIDDEN, "_"));
+    }
+    if parts.is_empty() { "base".to_string() } else { parts.join(" ") }
+}
+
+/// Names made from values can meet (a value written two ways, a character replaced):
+/// then every case's name gets its index in front, `case12 ...`.
+fn make_names_unique(cases: &mut [StudyCase]) {
+    let mut seen = HashSet::new();
+    if cases.iter().all(|c| seen.insert(c.name.clone())) {
+        return;
+    }
+    for c in cases.iter_mut() {
+        c.name = format!("case{} {}", c.index, c.name);
+    }
 }
 
 /// The integrator of an HSLM case when the study names none: average acceleration,

@@ -1,0 +1,78 @@
+//! Numbers as people read them: significant digits for peaks, times rounded to the
+//! resolution of the time step that produced them.
+
+/// `value` with `digits` significant digits, in plain decimals from 1e-5 to 1e9 (so a
+/// force of 135.1161 kN reads `135.1` and an acceleration of 0.01752 m/s² `0.01752`),
+/// in exponent notation outside; `0` for zero, `-` is for the caller to choose for none.
+pub fn significant(value: f64, digits: usize) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    if value == 0.0 {
+        return "0".into();
+    }
+    let digits = digits.max(1);
+    let magnitude = value.abs().log10().floor() as i32;
+    if !(-5..9).contains(&magnitude) {
+        return format!("{value:.*e}", digits - 1);
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    let text = format!("{value:.decimals$}");
+    // Rounding may carry into a new digit (9.9996 -> 10.000): one decimal fewer then.
+    let rounded: f64 = text.parse().unwrap_or(value);
+    if rounded != 0.0 && (rounded.abs().log10().floor() as i32) > magnitude && decimals > 0 {
+        return format!("{value:.*}", decimals - 1);
+    }
+    text
+}
+
+/// The decimals that resolve a time step of `time_step_s`: those of its decade (5 ms ->
+/// 3, 0.2 ms -> 4), so that step times are kept exactly and float noise
+/// (`1.4000000000000001`) goes.
+pub fn time_decimals(time_step_s: f64) -> i32 {
+    if !(time_step_s.is_finite() && time_step_s > 0.0) {
+        return 9;
+    }
+    (-time_step_s.log10().floor() as i32).clamp(0, 12)
+}
+
+/// `t_s` rounded to the decimals of [`time_decimals`] (NaN stays NaN).
+pub fn round_time_s(t_s: f64, time_step_s: f64) -> f64 {
+    if !t_s.is_finite() {
+        return t_s;
+    }
+    let scale = 10f64.powi(time_decimals(time_step_s));
+    (t_s * scale).round() / scale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits_follow_the_magnitude() {
+        assert_eq!(significant(135.1161, 4), "135.1");
+        assert_eq!(significant(2.2690, 4), "2.269");
+        assert_eq!(significant(0.017_52, 4), "0.01752");
+        assert_eq!(significant(0.000_215_5, 3), "0.000216");
+        assert_eq!(significant(-23.4973, 4), "-23.50");
+        assert_eq!(significant(9.9996, 4), "10.00");
+        assert_eq!(significant(0.0, 4), "0");
+        assert_eq!(significant(1.5e-7, 3), "1.50e-7");
+    }
+
+    #[test]
+    fn times_lose_their_float_noise_and_keep_their_step() {
+        // 280 steps of 5 ms: 1.4000000000000001 in binary floating point.
+        let t = 280.0 * 0.005;
+        assert_ne!(t, 1.4);
+        assert_eq!(round_time_s(t, 0.005), 1.4);
+        assert_eq!(format!("{}", round_time_s(t, 0.005)), "1.4");
+        // A step of 0.2 ms keeps its fourth decimal.
+        assert_eq!(round_time_s(0.1234 + 1e-15, 0.0002), 0.1234);
+        assert_eq!(time_decimals(0.005), 3);
+        assert_eq!(time_decimals(0.001), 3);
+        assert_eq!(time_decimals(2e-4), 4);
+        assert!(round_time_s(f64::NAN, 0.005).is_nan());
+    }
+}

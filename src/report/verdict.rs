@@ -1,0 +1,418 @@
+//! The verdict of a table: for each bound the cases checked, the violations and the
+//! worst case; the failed cases; the warnings. One value for every reader: the console's
+//! closing lines, `--json` on stdout and the `--junit` report are three renderings of it.
+//! Text only; the command prints and writes.
+
+use super::bounds::{Breach, Violation};
+use super::table::{PeakTable, STATUS_OK};
+use super::warnings::WarningNote;
+use crate::study::Bound;
+use serde::Serialize;
+
+/// Version of the `--json` document's layout (README, "Machine-readable verdicts").
+pub const JSON_SCHEMA: &str = "vtb-verdict/1";
+
+/// What the run or check says, in one word; the exit code follows from it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Every case ran and every bound held (and no warning was denied).
+    Pass,
+    /// A bound was exceeded or could not be checked.
+    BoundExceeded,
+    /// Warnings were given and `--deny-warnings` turns them into a failure.
+    WarningsDenied,
+    /// A case failed (the others are still written and checked).
+    CaseFailed,
+}
+
+impl Outcome {
+    /// The exit code (README, "Exit codes").
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Outcome::Pass => 0,
+            Outcome::CaseFailed => 1,
+            Outcome::BoundExceeded | Outcome::WarningsDenied => 3,
+        }
+    }
+
+    pub fn word(self) -> &'static str {
+        match self {
+            Outcome::Pass => "PASS",
+            Outcome::BoundExceeded => "FAIL (bounds)",
+            Outcome::WarningsDenied => "FAIL (warnings denied)",
+            Outcome::CaseFailed => "FAIL (failed cases)",
+        }
+    }
+}
+
+/// One bound over the table.
+#[derive(Debug, Clone, Serialize)]
+pub struct BoundResult {
+    /// Position in the study's list of bounds.
+    pub index: usize,
+    pub column: String,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub statistic: Option<String>,
+    pub clause: Option<String>,
+    /// Rows the bound was checked on (cases that ran, or rows of statistics).
+    pub checked: usize,
+    pub violations: usize,
+    /// The case outside the bound by the most; without violations, the one closest to it.
+    pub worst_case: Option<String>,
+    /// Its value (none when the worst violation is a value that is missing).
+    pub worst_value: Option<f64>,
+    /// Why the worst case's value is missing, when it is.
+    pub worst_missing: Option<String>,
+    pub passed: bool,
+}
+
+impl BoundResult {
+    /// The bound in symbols: `bridge_acc_en_ms2 <= 3.5`, `p95 of ... <= 3.5`.
+    pub fn expression(&self) -> String {
+        let column = match &self.statistic {
+            Some(s) => format!("{s}({})", self.column),
+            None => self.column.clone(),
+        };
+        match (self.min, self.max) {
+            (Some(lo), Some(hi)) => format!("{lo} <= {column} <= {hi}"),
+            (Some(lo), None) => format!("{column} >= {lo}"),
+            (None, Some(hi)) => format!("{column} <= {hi}"),
+            (None, None) => format!("{column} (no limit)"),
+        }
+    }
+
+    /// One console line: the bound, its count, its worst case and value.
+    pub fn line(&self) -> String {
+        let clause = self.clause.as_deref().map_or(String::new(), |c| format!(" ({c})"));
+        let worst = match (&self.worst_case, self.worst_value) {
+            (Some(c), Some(v)) => format!("{c} = {}", super::number::significant(v, 4)),
+            (Some(c), None) => format!("{c}: {}", self.worst_missing.as_deref().unwrap_or("no value")),
+            (None, _) => "no value to check".into(),
+        };
+        let rows = if self.statistic.is_some() { "rows" } else { "cases" };
+        if self.passed {
+            format!("bound {}{clause}: ok, {} {rows} checked, closest {worst}", self.expression(), self.checked)
+        } else {
+            format!(
+                "bound {}{clause}: EXCEEDED in {} of {} {rows}, worst {worst}",
+                self.expression(),
+                self.violations,
+                self.checked.max(self.violations)
+            )
+        }
+    }
+}
+
+/// A case that failed, and why.
+#[derive(Debug, Clone, Serialize)]
+pub struct FailedCase {
+    pub case: String,
+    pub message: String,
+}
+
+/// One violation as the JSON document gives it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ViolationRecord {
+    /// The case's name; none for a table without rows.
+    pub case: Option<String>,
+    /// Position of the bound in the study's list.
+    pub bound: usize,
+    pub column: String,
+    /// `above`, `below` or `missing`.
+    pub kind: &'static str,
+    pub value: Option<f64>,
+    pub limit: Option<f64>,
+    /// Why a value is missing.
+    pub why: Option<String>,
+}
+
+impl From<&Violation> for ViolationRecord {
+    fn from(v: &Violation) -> Self {
+        let (kind, value, limit, why) = match &v.breach {
+            Breach::Above { value, limit } => ("above", Some(*value), Some(*limit), None),
+            Breach::Below { value, limit } => ("below", Some(*value), Some(*limit), None),
+            Breach::Missing { why } => ("missing", None, None, Some(why.clone())),
+        };
+        Self { case: v.case.clone(), bound: v.bound, column: v.column.clone(), kind, value, limit, why }
+    }
+}
+
+/// A warning as the JSON document gives it.
+#[derive(Debug, Clone, Serialize)]
+pub struct WarningRecord {
+    pub kind: String,
+    pub text: String,
+    pub cases: usize,
+    pub first_case: String,
+    pub every_case: bool,
+}
+
+/// The verdict of one table.
+#[derive(Debug, Clone, Serialize)]
+pub struct Verdict {
+    pub schema: &'static str,
+    pub outcome: Outcome,
+    pub exit_code: u8,
+    pub study: String,
+    /// Rows of the table (cases).
+    pub cases: usize,
+    pub bounds: Vec<BoundResult>,
+    pub violations: Vec<ViolationRecord>,
+    pub failed_cases: Vec<FailedCase>,
+    pub warnings: Vec<WarningRecord>,
+    pub deny_warnings: bool,
+    /// The files read or written (name -> path).
+    pub outputs: std::collections::BTreeMap<String, String>,
+}
+
+/// What the verdict is made of.
+pub struct VerdictInputs<'a> {
+    pub study: &'a str,
+    pub table: &'a PeakTable,
+    /// The statistics table of a sampled study, which bounds on a statistic are checked on.
+    pub stats: Option<&'a PeakTable>,
+    pub bounds: &'a [Bound],
+    pub violations: &'a [Violation],
+    pub warnings: &'a [WarningNote],
+    pub deny_warnings: bool,
+}
+
+impl Verdict {
+    pub fn new(inputs: VerdictInputs) -> Self {
+        let VerdictInputs { study, table, stats, bounds, violations, warnings, deny_warnings } = inputs;
+        let labels = table.case_labels();
+        let messages = table.texts("message").unwrap_or(&[]);
+        let failed_cases: Vec<FailedCase> = table
+            .failed_rows()
+            .into_iter()
+            .map(|i| FailedCase {
+                case: labels[i].clone(),
+                message: messages.get(i).cloned().flatten().unwrap_or_default(),
+            })
+            .collect();
+        let bounds: Vec<BoundResult> = bounds
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let on = if b.statistic.is_some() { stats } else { Some(table) };
+                bound_result(k, b, on, violations)
+            })
+            .collect();
+        let outcome = if !failed_cases.is_empty() {
+            Outcome::CaseFailed
+        } else if !violations.is_empty() {
+            Outcome::BoundExceeded
+        } else if deny_warnings && !warnings.is_empty() {
+            Outcome::WarningsDenied
+        } else {
+            Outcome::Pass
+        };
+        Self {
+            schema: JSON_SCHEMA,
+            outcome,
+            exit_code: outcome.exit_code(),
+            study: study.to_string(),
+            cases: table.n_rows(),
+            bounds,
+            violations: violations.iter().map(ViolationRecord::from).collect(),
+            failed_cases,
+            warnings: warnings
+                .iter()
+                .map(|w| WarningRecord {
+                    kind: w.kind.clone(),
+                    text: w.text.clone(),
+                    cases: w.cases,
+                    first_case: w.first_case.clone(),
+                    every_case: w.every_case,
+                })
+                .collect(),
+            deny_warnings,
+            outputs: Default::default(),
+        }
+    }
+
+    /// The one-line verdict the console ends with.
+    pub fn verdict_line(&self) -> String {
+        let exceeded = self.bounds.iter().filter(|b| !b.passed).count();
+        let mut parts = vec![format!("{} cases", self.cases)];
+        if !self.bounds.is_empty() {
+            parts.push(format!("{} of {} bounds held", self.bounds.len() - exceeded, self.bounds.len()));
+        }
+        if !self.failed_cases.is_empty() {
+            parts.push(format!("{} failed", self.failed_cases.len()));
+        }
+        if !self.warnings.is_empty() {
+            let denied = if self.deny_warnings { ", denied" } else { "" };
+            parts.push(format!("{} warning(s){denied}", self.warnings.len()));
+        }
+        format!("verdict: {} (exit {}): {}: {}", self.outcome.word(), self.exit_code, self.study, parts.join(", "))
+    }
+
+    /// The document `--json` prints.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The JUnit XML report: one test suite for the study, a test case per bound that
+    /// holds, per (bound, case) outside it, per failed case and, with `--deny-warnings`,
+    /// per warning; the warnings otherwise in the suite's `system-out`.
+    pub fn to_junit(&self, time_s: f64) -> String {
+        let mut cases: Vec<String> = vec![];
+        let class = format!("vtb.{}", self.study);
+        for b in &self.bounds {
+            let name = format!("bound {}", b.expression());
+            if b.passed {
+                cases.push(test_case(&class, &name, None));
+            }
+        }
+        for v in &self.violations {
+            let b = &self.bounds[v.bound];
+            let case = v.case.as_deref().unwrap_or("(no rows)");
+            let name = format!("bound {} / case {case}", b.expression());
+            let what = match (v.kind, v.value) {
+                ("missing", _) => format!("{} cannot be checked: {}", v.column, v.why.as_deref().unwrap_or("")),
+                (_, Some(x)) => format!("{} = {x} is {} {}", v.column, v.kind, v.limit.unwrap_or(f64::NAN)),
+                _ => v.column.clone(),
+            };
+            let body = match &b.clause {
+                Some(c) => format!("{what} ({c})"),
+                None => what.clone(),
+            };
+            cases.push(test_case(&class, &name, Some(("failure", "bound exceeded", &body))));
+        }
+        // A suite is never empty: whether every case ran is a test of its own.
+        if self.failed_cases.is_empty() {
+            cases.push(test_case(&class, &format!("all {} cases ran", self.cases), None));
+        }
+        for f in &self.failed_cases {
+            let name = format!("case {}", f.case);
+            cases.push(test_case(&class, &name, Some(("error", "the case failed", &f.message))));
+        }
+        if self.deny_warnings {
+            for w in &self.warnings {
+                let name = format!("warning {}", w.kind);
+                cases.push(test_case(&class, &name, Some(("failure", "warning denied", &w.text))));
+            }
+        }
+        let failures = self.violations.len() + if self.deny_warnings { self.warnings.len() } else { 0 };
+        let out: Vec<String> =
+            self.warnings.iter().map(|w| format!("warning: {} ({} cases)", w.text, w.cases)).collect();
+        let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        s.push_str(&format!(
+            "<testsuites name=\"vtb\" tests=\"{n}\" failures=\"{failures}\" errors=\"{errors}\" time=\"{time_s:.3}\">\n",
+            n = cases.len(),
+            errors = self.failed_cases.len()
+        ));
+        s.push_str(&format!(
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"{}\" skipped=\"0\" time=\"{time_s:.3}\">\n",
+            xml_escape(&class),
+            cases.len(),
+            self.failed_cases.len()
+        ));
+        for c in &cases {
+            s.push_str(c);
+        }
+        s.push_str(&format!("    <system-out>{}</system-out>\n", xml_escape(&out.join("\n"))));
+        s.push_str("  </testsuite>\n</testsuites>\n");
+        s
+    }
+}
+
+/// The `--json` document of a command that could not run (usage, input or I/O error):
+/// the same schema, with `outcome = "error"` and the message.
+pub fn error_json(message: &str, exit_code: u8) -> String {
+    let doc = serde_json::json!({
+        "schema": JSON_SCHEMA,
+        "outcome": "error",
+        "exit_code": exit_code,
+        "error": message,
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
+/// One bound's result over the rows of `table` (`None`: a bound on a statistic of a
+/// study without samples, which has no row to check).
+fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: &[Violation]) -> BoundResult {
+    let mine: Vec<&Violation> = violations.iter().filter(|v| v.bound == index).collect();
+    let column = match &b.statistic {
+        Some(s) => format!("{}_{s}", b.column),
+        None => b.column.clone(),
+    };
+    let (mut checked, mut closest) = (0, None::<(usize, f64, f64)>);
+    if let Some(t) = table {
+        let labels_ok = |row: usize| {
+            b.statistic.is_some() || t.texts("status").is_none_or(|s| s[row].as_deref() == Some(STATUS_OK))
+        };
+        let values = t.numbers(&column);
+        for row in (0..t.n_rows()).filter(|&r| labels_ok(r)) {
+            checked += 1;
+            if let Some(v) = values.and_then(|v| v[row]).filter(|v| v.is_finite()) {
+                let margin = b.max.map_or(f64::INFINITY, |hi| hi - v).min(b.min.map_or(f64::INFINITY, |lo| v - lo));
+                if closest.is_none_or(|(_, _, m)| margin < m) {
+                    closest = Some((row, v, margin));
+                }
+            }
+        }
+    }
+    let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess()));
+    let worst_missing = worst.and_then(|v| match &v.breach {
+        Breach::Missing { why } => Some(format!("{} cannot be checked: {why}", v.column)),
+        _ => None,
+    });
+    let (worst_case, worst_value) = match worst {
+        Some(v) => (Some(v.case.clone().unwrap_or_else(|| "(no rows)".into())), v.value()),
+        None => match (closest, table) {
+            (Some((row, v, _)), Some(t)) => (Some(t.case_labels()[row].clone()), Some(v)),
+            _ => (None, None),
+        },
+    };
+    BoundResult {
+        index,
+        column: b.column.clone(),
+        min: b.min,
+        max: b.max,
+        statistic: b.statistic.clone(),
+        clause: b.clause.clone(),
+        checked,
+        violations: mine.len(),
+        worst_case,
+        worst_value,
+        worst_missing,
+        passed: mine.is_empty(),
+    }
+}
+
+/// `<testcase>` with an optional `<failure>` or `<error>` (element, message, body).
+fn test_case(class: &str, name: &str, problem: Option<(&str, &str, &str)>) -> String {
+    let head = format!("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", xml_escape(class), xml_escape(name));
+    match problem {
+        None => format!("{head}/>\n"),
+        Some((element, message, body)) => format!(
+            "{head}>\n      <{element} message=\"{}\" type=\"{}\">{}</{element}>\n    </testcase>\n",
+            xml_escape(message),
+            xml_escape(&message.replace(' ', "_")),
+            xml_escape(body)
+        ),
+    }
+}
+
+/// Text as XML character data or an attribute value: the five predefined entities, and
+/// the control characters XML 1.0 cannot hold dropped.
+pub fn xml_escape(text: &str) -> String {
+    let mut s = String::with_capacity(text.len());
+    for ch in text.chars() {
+        match ch {
+            '&' => s.push_str("&amp;"),
+            '<' => s.push_str("&lt;"),
+            '>' => s.push_str("&gt;"),
+            '"' => s.push_str("&quot;"),
+            '\'' => s.push_str("&apos;"),
+            '\n' | '\t' | '\r' => s.push(ch),
+            c if (c as u32) < 0x20 => {}
+            c => s.push(c),
+        }
+    }
+    s
+}

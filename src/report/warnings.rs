@@ -1,0 +1,92 @@
+//! The warnings of a study's cases, each kind given once: on the console, in
+//! `summary.md`, in `--json` and `--junit`. A warning that every case of the study has,
+//! word for word, is the study's (the time step of a study with one step, say) and is not
+//! copied into every row's `message`; one that only some cases have, or that differs
+//! from case to case, is case-specific and stays in those rows.
+
+use crate::study::StudyCase;
+use std::collections::HashSet;
+
+/// One kind of warning over the cases of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WarningNote {
+    /// A stable name of the kind (e.g. `coarse_for_frequency`).
+    pub kind: String,
+    /// The warning of the first case that has it.
+    pub text: String,
+    /// How many cases have it.
+    pub cases: usize,
+    /// The name of the first case that has it.
+    pub first_case: String,
+    /// Every case of the study has it, in the same words.
+    pub every_case: bool,
+}
+
+impl WarningNote {
+    /// One line for the console: the text, where it applies.
+    pub fn line(&self) -> String {
+        if self.cases == 0 {
+            self.text.clone()
+        } else if self.every_case {
+            format!("{} (every case)", self.text)
+        } else if self.cases > 1 {
+            format!("{} (case {} and {} more)", self.text, self.first_case, self.cases - 1)
+        } else {
+            format!("{} (case {})", self.text, self.first_case)
+        }
+    }
+}
+
+/// Each kind of warning of `cases`, in the order first met; `study_wide` are the texts
+/// every case of the study has ([`shared_warnings`] of the study's cases).
+pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<WarningNote> {
+    let shared = study_wide;
+    let mut notes: Vec<WarningNote> = vec![];
+    for c in cases {
+        for w in c.case.warnings() {
+            match notes.iter_mut().find(|n| n.kind == w.kind()) {
+                Some(n) => n.cases += 1,
+                None => {
+                    let text = w.to_string();
+                    notes.push(WarningNote {
+                        kind: w.kind().to_string(),
+                        every_case: shared.contains(&text),
+                        text,
+                        cases: 1,
+                        first_case: c.name.clone(),
+                    })
+                }
+            }
+        }
+    }
+    notes
+}
+
+/// The warning texts that every one of `cases` has, word for word.
+pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
+    let Some((first, rest)) = cases.split_first() else { return HashSet::new() };
+    let mut shared: HashSet<String> = first.case.warnings().iter().map(|w| w.to_string()).collect();
+    for c in rest {
+        if shared.is_empty() {
+            break;
+        }
+        let mine: HashSet<String> = c.case.warnings().iter().map(|w| w.to_string()).collect();
+        shared.retain(|t| mine.contains(t));
+    }
+    shared
+}
+
+/// The warning for the cases (by name) in which a wheel went into tension under rigid
+/// contact; `None` when there are none. Each such row's `message` says when and where.
+pub fn contact_loss_warning(case_names: &[String]) -> Option<WarningNote> {
+    Some(WarningNote {
+        kind: "contact_loss".into(),
+        text: "a wheel lost contact (contact force below zero): rigid contact does not hold past that instant, so \
+               the case's later peaks are outside the model's validity (column contact_loss_s; bound it with max = 0 \
+               to fail such cases)"
+            .into(),
+        cases: case_names.len(),
+        first_case: case_names.first()?.clone(),
+        every_case: false,
+    })
+}
