@@ -75,15 +75,20 @@ pub enum Command {
         /// The peak column on the vertical axis, e.g. bridge_acc_ms2.
         #[arg(long)]
         y: String,
-        /// Columns whose values make the lines, e.g. irregularity (repeatable).
+        /// Columns whose values make the lines, e.g. irregularity (repeatable) [default:
+        /// every other parameter that varies].
         #[arg(long, value_delimiter = ',')]
         by: Vec<String>,
-        /// Where to write <FILE>.png and <FILE>.svg [default: DIR/plots/<y>_vs_<x>].
+        /// Where to write <FILE>.png and <FILE>.svg [default:
+        /// DIR/plots/custom/<y>_vs_<x>_by_<by>, beside the run's own charts].
         #[arg(long)]
         out: Option<PathBuf>,
         /// The study whose [[bound]]s to draw [default: the one in DIR/manifest.json].
         #[arg(long)]
         bounds: Option<PathBuf>,
+        /// Replace the files if they exist (else an existing chart is never overwritten).
+        #[arg(long)]
+        force: bool,
     },
     /// Check the bounds of a study file on an existing peaks table (same exit codes as run).
     Check {

@@ -167,8 +167,14 @@ fn run_charts_its_swept_axis_and_plot_draws_bounds() {
         assert!(out.join(rel).with_extension("png").exists(), "{rel} has its PNG");
     }
     let bridge = std::fs::read_to_string(out.join("plots/bridge_acc_ms2_vs_speed_ms.svg")).unwrap();
-    assert!(bridge.contains("irregularity = smooth") && bridge.contains("irregularity = dip"), "one line per group");
-    assert!(bridge.contains("max (EN 1990 A2) = 3.500"), "the bound is drawn");
+    let texts: Vec<&str> = bridge.lines().map(str::trim).collect();
+    assert!(texts.contains(&"smooth") && texts.contains(&"dip"), "one line per group");
+    assert!(bridge.contains("max = 3.500 (EN 1990 A2)"), "the bound is drawn, its value first");
+    assert!(bridge.contains("Bridge deck acceleration against train speed"), "a title in words");
+    assert!(
+        bridge.contains("Train speed (m/s)") && bridge.contains("Bridge deck acceleration (m/s²)"),
+        "axes with units"
+    );
 
     // vtb plot: the same chart from the table, bounds from the manifest.
     let base = dir.join("resonance");
@@ -187,6 +193,28 @@ fn run_charts_its_swept_axis_and_plot_draws_bounds() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 lines"));
     assert_eq!(std::fs::read_to_string(base.with_extension("svg")).unwrap(), bridge);
     assert_eq!(png_size(&std::fs::read(base.with_extension("png")).unwrap()), (WIDTH_PX, HEIGHT_PX));
+
+    // Without --by: grouped by the other parameters that vary (here irregularity), written
+    // beside the run's charts, not over them; a second time only with --force.
+    let table = out.join("peaks.parquet");
+    let plot = |extra: &[&str]| {
+        let mut args = vec!["plot", table.to_str().unwrap(), "--x", "speed_ms", "--y", "bridge_acc_ms2"];
+        args.extend_from_slice(extra);
+        Command::new(env!("CARGO_BIN_EXE_vtb")).args(&args).output().unwrap()
+    };
+    let o = plot(&[]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 lines"), "{}", String::from_utf8_lossy(&o.stderr));
+    let custom = out.join("plots/custom/bridge_acc_ms2_vs_speed_ms_by_irregularity.svg");
+    assert_eq!(std::fs::read_to_string(&custom).unwrap(), bridge, "the run's chart, drawn again");
+    let again = plot(&[]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("exists: give --force"));
+    assert_eq!(plot(&["--force"]).status.code(), Some(0));
+    // --by the --x column would make every point a line: refused.
+    let same = plot(&["--by", "speed_ms"]);
+    assert_eq!(same.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&same.stderr).contains("is the --x column"));
 }
 
 #[test]
@@ -206,7 +234,7 @@ fn a_long_history_is_thinned_for_drawing_and_keeps_its_peak() {
         y_unit: "mm".into(),
         x_unit: "s".into(),
         markers: false,
-        bands: vec![],
+        ..Default::default()
     };
     let svg = render::svg(&chart).unwrap();
     assert!(svg.contains("9.250 mm at 2.718 s"), "the spike is marked");
@@ -260,8 +288,8 @@ values = [20, 25, 30]
         let rel = format!("plots/bridge_acc_ms2_vs_speed_ms_dip_depth_mm_{depth}.svg");
         assert!(summary.contains(&rel), "{rel} linked");
         let svg = std::fs::read_to_string(out.join(&rel)).unwrap();
-        assert!(svg.contains(&format!("dip_depth_mm = {depth}")), "the title names the part");
-        assert!(svg.contains("dip_length_m = 2.5") && !svg.contains("irregularity ="), "legend of {rel}");
+        assert!(svg.contains(&format!("dip_depth_mm = {depth}")), "the subtitle names the part");
+        assert!(svg.contains("dip_length_m=2.5") && !svg.contains("irregularity"), "legend of {rel}");
         assert!(common::with_suffix_exists(&out.join(&rel)), "{rel} has its PNG");
     }
 }
@@ -280,13 +308,13 @@ fn a_band_is_shaded_between_its_two_series() {
         title: "bands".into(),
         x_label: "speed [m/s]".into(),
         y_label: "acceleration [m/s²]".into(),
-        series: vec![line("statistic = mean", [1.0, 2.0, 1.5]), line("statistic = p95", [1.5, 3.0, 2.0])],
+        series: vec![line("mean", [1.0, 2.0, 1.5]), line("p95", [1.5, 3.0, 2.0])],
         levels: vec![],
         peak: PeakMark::None,
         y_unit: String::new(),
         x_unit: String::new(),
         markers: true,
-        bands: vec![],
+        ..Default::default()
     };
     let without = render::svg(&chart).unwrap();
     vtb::report::charts::shade_mean_to_p95(&mut chart);

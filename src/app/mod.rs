@@ -47,7 +47,9 @@ pub fn execute(command: Command) -> Result<ExitCode> {
             run::run_command(&study, run::RunArgs { out, threads, shard, dry_run, verdict, resume })
         }
         Command::Simulate { study, cases, out } => simulate::simulate_command(&study, &cases, out),
-        Command::Plot { table, x, y, by, out, bounds } => plot::plot_command(&table, &x, &y, &by, out, bounds),
+        Command::Plot { table, x, y, by, out, bounds, force } => {
+            plot::plot_command(&table, plot::PlotArgs { x, y, by, out, bounds, force })
+        }
         Command::Profile { study, case, out } => profile::profile_command(&study, &case, &out),
         Command::Check { table, bounds, verdict } => check::check_command(&table, &bounds, &verdict),
         Command::Merge { dirs, out, verdict } => merge::merge_command(&dirs, &out, &verdict),

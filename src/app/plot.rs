@@ -4,19 +4,62 @@ use super::{EXIT_OK, load};
 use crate::report::StudyFolder;
 use crate::report::{charts::peak_chart, parquet, render::write_chart};
 use crate::study::Bound;
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-pub(super) fn plot_command(
-    table_path: &Path,
-    x: &str,
-    y: &str,
-    by: &[String],
-    out: Option<PathBuf>,
-    bounds: Option<PathBuf>,
-) -> Result<ExitCode> {
+/// What `vtb plot` is asked to draw.
+pub(super) struct PlotArgs {
+    pub(super) x: String,
+    pub(super) y: String,
+    pub(super) by: Vec<String>,
+    pub(super) out: Option<PathBuf>,
+    pub(super) bounds: Option<PathBuf>,
+    pub(super) force: bool,
+}
+
+/// The parameter columns of a peaks table: between `case` and the first peak column,
+/// without the bridge frequencies.
+fn parameter_columns(table: &crate::report::table::PeakTable) -> Vec<String> {
+    use crate::response::columns::PEAK_COLUMNS;
+    let mut out = vec![];
+    for (name, _) in table.columns.iter().skip_while(|(n, _)| n != "case").skip(1) {
+        if PEAK_COLUMNS.iter().any(|c| c.name == name) {
+            break;
+        }
+        if name != crate::report::table::BRIDGE_N0 && name != crate::report::table::BRIDGE_N3 {
+            out.push(name.clone());
+        }
+    }
+    out
+}
+
+pub(super) fn plot_command(table_path: &Path, args: PlotArgs) -> Result<ExitCode> {
+    let PlotArgs { x, y, by, out, bounds, force } = args;
+    let (x, y) = (x.as_str(), y.as_str());
+    if by.iter().any(|b| b == x) {
+        bail!("--by {x} is the --x column: each point would be a line of its own; group by another parameter");
+    }
     let table = parquet::read_parquet(table_path)?;
+    // Without --by, one line per combination of the other parameters that vary.
+    let varying: Vec<String> = parameter_columns(&table)
+        .into_iter()
+        .filter(|p| p != x)
+        .filter(|p| {
+            let texts = |c: &crate::report::table::ColumnData| -> Vec<String> {
+                match c {
+                    crate::report::table::ColumnData::Text(v) => v.iter().map(|s| format!("{s:?}")).collect(),
+                    crate::report::table::ColumnData::Number(v) => v.iter().map(|s| format!("{s:?}")).collect(),
+                    crate::report::table::ColumnData::Index(v) => v.iter().map(|s| s.to_string()).collect(),
+                }
+            };
+            let mut values = table.column(p).map(texts).unwrap_or_default();
+            values.sort();
+            values.dedup();
+            values.len() > 1
+        })
+        .collect();
+    let by: Vec<String> = if by.is_empty() { varying.clone() } else { by };
     let dir = table_path.parent().unwrap_or(Path::new("."));
     let folder = StudyFolder::new(dir);
     let study_bounds: Vec<Bound> = match bounds {
@@ -35,7 +78,20 @@ pub(super) fn plot_command(
     let by: Vec<&str> = by.iter().map(String::as_str).collect();
     let chart =
         peak_chart(&table, x, y, &by, &study_bounds).map_err(|e| anyhow::anyhow!("{}: {e}", table_path.display()))?;
-    let base = out.unwrap_or_else(|| folder.plots_dir().join(format!("{y}_vs_{x}")));
+    if chart.series.len() > crate::report::charts::MAX_LINES {
+        eprintln!(
+            "warning: {} lines (one per combination of {}): choose fewer with --by, or draw a part of the table",
+            chart.series.len(),
+            by.join(", ")
+        );
+    }
+    // Beside the run's own charts, never over them (unless --force).
+    let stem = if by.is_empty() { format!("{y}_vs_{x}") } else { format!("{y}_vs_{x}_by_{}", by.join("_")) };
+    let base = out.unwrap_or_else(|| folder.plots_dir().join("custom").join(stem));
+    let targets = [crate::report::atomic::with_suffix(&base, "png"), crate::report::atomic::with_suffix(&base, "svg")];
+    if !force && let Some(t) = targets.iter().find(|t| t.exists()) {
+        bail!("{} exists: give --force to replace it, or --out for another name", t.display());
+    }
     if let Some(parent) = base.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).with_context(|| format!("cannot create {}", parent.display()))?;
     }

@@ -68,6 +68,7 @@ fn psd_chart(r: &crate::model::random_track::RandomIrregularity, case: &str) -> 
     let xt: Vec<f64> = (0..=200).map(|i| f_min * (f_max / f_min).powf(i as f64 / 200.0)).collect();
     let yt: Vec<f64> = xt.iter().map(|&f| r.spectrum.psd_per_cycle(f).max(1e-300).log10()).collect();
     Chart {
+        subtitle: String::new(),
         title: format!("Random profile of case {case}: PSD, sample {} (seed {})", r.sample, r.seed),
         x_label: "log10 of the spatial frequency (1/m)".into(),
         y_label: "log10 of the one-sided PSD (m² per 1/m)".into(),

@@ -54,7 +54,8 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
         })
         .collect();
     let stem = if chosen.len() == 1 { format!("{}_", stems[0]) } else { String::new() };
-    for (signal, chart) in history_charts(&cases) {
+    let subtitle = crate::report::charts::history_subtitle(&chosen, &study.columns);
+    for (signal, chart) in history_charts(&cases, &subtitle) {
         let [png, svg] = write_chart(&out.join(format!("{stem}{signal}")), &chart)?;
         eprintln!("chart {} and {}", png.display(), svg.display());
     }

@@ -3,6 +3,7 @@
 //! the front wheel of the front bogie and the rear wheel of the rear bogie), and peak
 //! columns against a swept parameter. Data selection only; [`super::plot`] draws.
 
+use super::column_meta::{axis_title, lowercase_first, without_unit};
 use super::render::{Band, Chart, Level, PeakMark, Series};
 use super::table::{ColumnData, PeakTable};
 use crate::response::columns::PEAK_COLUMNS;
@@ -37,6 +38,42 @@ pub fn history_columns(h: &Histories) -> Vec<(String, &[f64])> {
         cols.push((format!("compression_wheel{j}_m"), c));
     }
     cols
+}
+
+/// The context of a history chart of `cases` (of a study with parameter `columns`): the
+/// speed, the parameters every case shares (those that differ are in the case names of
+/// the legend), where the rail and the bridge are observed.
+pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) -> String {
+    let Some(first) = cases.first() else { return String::new() };
+    let mut parts: Vec<String> = vec![];
+    let speeds: Vec<f64> = cases.iter().map(|c| c.case.run.speed_m_per_s).collect();
+    if speeds.iter().all(|v| *v == speeds[0]) {
+        parts.push(format!(
+            "{} m/s ({} km/h)",
+            super::number::plain(speeds[0], 4),
+            super::number::plain(speeds[0] * 3.6, 4)
+        ));
+    }
+    for (k, name) in columns.iter().enumerate() {
+        if name == "speed_ms" || name == "speed_kmh" {
+            continue;
+        }
+        let v = &first.values[k];
+        if v.is_some() && cases.iter().all(|c| c.values[k] == *v) {
+            parts.push(format!("{name} = {}", v.as_ref().map_or(String::new(), |v| v.to_string())));
+        }
+    }
+    let rail: Vec<f64> = cases.iter().map(|c| c.case.rail_point_m()).collect();
+    if rail.iter().all(|v| *v == rail[0]) {
+        parts.push(format!("rail observed at x = {} m", super::number::plain(rail[0], 4)));
+    }
+    let bridge: Vec<Option<f64>> = cases.iter().map(|c| c.case.bridge_point_m()).collect();
+    if let Some(b) = bridge[0]
+        && bridge.iter().all(|v| *v == bridge[0])
+    {
+        parts.push(format!("bridge at x = {} m", super::number::plain(b, 4)));
+    }
+    parts.join("; ")
 }
 
 /// One case's histories with the label it gets in a legend.
@@ -139,7 +176,7 @@ const SIGNALS: [Signal; 8] = [
 ];
 
 /// One chart per signal that the cases have, each case a line, against time.
-pub fn history_charts(cases: &[CaseHistory]) -> Vec<(&'static str, Chart)> {
+pub fn history_charts(cases: &[CaseHistory], subtitle: &str) -> Vec<(&'static str, Chart)> {
     SIGNALS
         .iter()
         .filter_map(|s| {
@@ -162,6 +199,7 @@ pub fn history_charts(cases: &[CaseHistory]) -> Vec<(&'static str, Chart)> {
                     s.stem,
                     Chart {
                         title: s.title.into(),
+                        subtitle: subtitle.into(),
                         x_label: "time [s]".into(),
                         y_label: s.y_label.into(),
                         series,
@@ -176,26 +214,6 @@ pub fn history_charts(cases: &[CaseHistory]) -> Vec<(&'static str, Chart)> {
             })
         })
         .collect()
-}
-
-/// `name [unit]` from the unit suffix of a column name.
-pub fn axis_label(column: &str) -> String {
-    let units = [
-        ("_ms2", "m/s²"),
-        ("_kmh", "km/h"),
-        ("_mm", "mm"),
-        ("_kn", "kN"),
-        ("_ms", "m/s"),
-        ("_m", "m"),
-        ("_s", "s"),
-        ("_kg", "kg"),
-        ("_pa", "Pa"),
-        ("_hz", "Hz"),
-    ];
-    units
-        .iter()
-        .find(|(suffix, _)| column.ends_with(suffix))
-        .map_or(column.to_string(), |(_, unit)| format!("{column} [{unit}]"))
 }
 
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
@@ -219,18 +237,31 @@ fn labels(table: &PeakTable, column: &str) -> Result<Vec<String>, String> {
     }
 }
 
+/// A group's words in a legend or a subtitle: words alone, numbers as `name=value`
+/// (as case names are made), joined by commas.
+fn group_words(parts: &[(&str, &str, bool)]) -> String {
+    parts
+        .iter()
+        .map(|(name, value, words)| if *words { value.to_string() } else { format!("{name}={value}") })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// `y` against `x` over the rows of `table`, one line per distinct value of the `by`
 /// columns (rows of failed cases left out), bounds on `y` as horizontal lines.
 pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bound]) -> Result<Chart, String> {
     let (xs, ys) = (numbers(table, x)?, numbers(table, y)?);
     let groups: Vec<Vec<String>> = by.iter().map(|b| labels(table, b)).collect::<Result<_, _>>()?;
+    let words: Vec<bool> = by.iter().map(|b| matches!(table.column(b), Some(ColumnData::Text(_)))).collect();
     let mut series: Vec<Series> = vec![];
     for row in 0..table.n_rows() {
         let (Some(xv), Some(yv)) = (xs[row], ys[row]) else { continue };
         let label = if by.is_empty() {
-            y.to_string()
+            without_unit(&axis_title(y)).to_string()
         } else {
-            by.iter().zip(&groups).map(|(b, g)| format!("{b} = {}", g[row])).collect::<Vec<_>>().join(", ")
+            let parts: Vec<(&str, &str, bool)> =
+                by.iter().zip(&groups).zip(&words).map(|((b, g), w)| (*b, g[row].as_str(), *w)).collect();
+            group_words(&parts)
         };
         match series.iter_mut().find(|s| s.label == label) {
             Some(s) => {
@@ -247,19 +278,22 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
     }
     let levels = bounds
         .iter()
-        .filter(|b| b.column == y)
+        .filter(|b| b.column == y && b.statistic.is_none())
         .flat_map(|b| {
-            let name = b.clause.clone().unwrap_or_else(|| "bound".into());
+            let name = b.clause.as_deref().map_or(String::new(), |c| format!(" ({c})"));
             b.max
-                .map(|v| Level { label: format!("max ({name})"), y: v })
+                .map(|v| Level { label: format!("max{name}"), y: v })
                 .into_iter()
-                .chain(b.min.map(|v| Level { label: format!("min ({name})"), y: v }))
+                .chain(b.min.map(|v| Level { label: format!("min{name}"), y: v }))
         })
         .collect();
+    let (x_title, y_title) = (axis_title(x), axis_title(y));
+    let subtitle = if by.is_empty() { String::new() } else { format!("one line per {}", by.join(", ")) };
     Ok(Chart {
-        title: format!("{y} against {x}"),
-        x_label: axis_label(x),
-        y_label: axis_label(y),
+        title: format!("{} against {}", without_unit(&y_title), lowercase_first(without_unit(&x_title))),
+        subtitle,
+        x_label: x_title,
+        y_label: y_title,
         series,
         levels,
         peak: PeakMark::None,
@@ -273,6 +307,10 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
 /// Most lines on one chart of `vtb run`: one per colour of the palette.
 pub const MAX_LINES: usize = 10;
 
+/// Most charts of one peak column against one parameter; beyond, that chart is skipped
+/// (and the summary says so): `vtb plot --by` draws any choice.
+pub const MAX_PARTS: usize = 24;
+
 /// Distinct values of `column`, in order of appearance.
 fn distinct(values: &[String]) -> Vec<&String> {
     let mut seen: Vec<&String> = vec![];
@@ -284,15 +322,24 @@ fn distinct(values: &[String]) -> Vec<&String> {
     seen
 }
 
+/// The charts of a study and the ones it could not draw, with why.
+#[derive(Debug, Default)]
+pub struct StudyCharts {
+    pub charts: Vec<(String, Chart)>,
+    /// One sentence per parameter that got no chart, or fewer than all.
+    pub skipped: Vec<String>,
+}
+
 /// The charts `vtb run` draws: for each numeric parameter column with at least three
-/// values, each charted peak column (`PeakColumn::charted`) and each bounded column against it, one line
-/// per combination of the other (non-constant) parameter columns. With more than
-/// [`MAX_LINES`] combinations the chart is split by the parameter with the fewest values
-/// (one chart per value, named `..._<parameter>_<value>`); if a part still has too many
-/// lines, that axis gets no chart (`vtb plot --by` draws any choice).
-pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) -> Vec<(String, Chart)> {
+/// values, each charted peak column (`PeakColumn::charted`) and each bounded column
+/// against it, one line per combination of the other (non-constant) parameter columns.
+/// With more than [`MAX_LINES`] combinations the chart is faceted by the parameter with
+/// the fewest values (one chart per value, `..._<parameter>_<value>`), and the lines of a
+/// facet that still has too many are split into parts of at most [`MAX_LINES`]
+/// (`..._part<k>`); more than [`MAX_PARTS`] charts per column is skipped, with a note.
+pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) -> StudyCharts {
     let mut ys: Vec<&str> = PEAK_COLUMNS.iter().filter(|c| c.charted).map(|c| c.name).collect();
-    for b in bounds {
+    for b in bounds.iter().filter(|b| b.statistic.is_none()) {
         if !ys.contains(&b.column.as_str()) {
             ys.push(&b.column);
         }
@@ -300,7 +347,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
     // A column no case gives a value (a car body of moving forces, a rail without a
     // track) has nothing to draw.
     ys.retain(|y| table.numbers(y).is_some_and(|v| v.iter().any(Option::is_some)));
-    let mut charts = vec![];
+    let mut out = StudyCharts::default();
     for x in parameters {
         let Ok(xs) = numbers(table, x) else { continue };
         let mut values: Vec<f64> = xs.iter().flatten().copied().collect();
@@ -318,62 +365,96 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 others.push((p.as_str(), l));
             }
         }
-        let combos = |rows: &[usize], cols: &[&(&str, Vec<String>)]| -> usize {
-            let keys: Vec<Vec<&String>> = rows.iter().map(|&r| cols.iter().map(|(_, l)| &l[r]).collect()).collect();
-            let mut keys = keys;
-            keys.sort();
-            keys.dedup();
-            keys.len()
+        let key = |r: usize, cols: &[&(&str, Vec<String>)]| -> Vec<String> {
+            cols.iter().map(|(_, l)| l[r].clone()).collect()
+        };
+        let groups_of = |rows: &[usize], cols: &[&(&str, Vec<String>)]| -> Vec<Vec<String>> {
+            let mut keys: Vec<Vec<String>> = vec![];
+            for &r in rows {
+                let k = key(r, cols);
+                if !keys.contains(&k) {
+                    keys.push(k);
+                }
+            }
+            keys
         };
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
         let all_cols: Vec<&(&str, Vec<String>)> = others.iter().collect();
-        if combos(&all_rows, &all_cols) <= MAX_LINES {
-            let by: Vec<&str> = others.iter().map(|(n, _)| *n).collect();
-            for y in &ys {
-                if let Ok(chart) = peak_chart(table, x, y, &by, bounds) {
-                    charts.push((format!("{y}_vs_{x}"), chart));
-                }
+        // Facet by the parameter with the fewest values when one chart would hold too
+        // many lines.
+        let facet = (groups_of(&all_rows, &all_cols).len() > MAX_LINES)
+            .then(|| (0..others.len()).min_by_key(|&k| distinct(&others[k].1).len()))
+            .flatten();
+        let line_cols: Vec<&(&str, Vec<String>)> =
+            others.iter().enumerate().filter(|(j, _)| Some(*j) != facet).map(|(_, o)| o).collect();
+        let by: Vec<&str> = line_cols.iter().map(|(n, _)| *n).collect();
+        // (facet value, rows) for each chart's rows before splitting.
+        let facets: Vec<(Option<&String>, Vec<usize>)> = match facet {
+            None => vec![(None, all_rows.clone())],
+            Some(k) => distinct(&others[k].1)
+                .into_iter()
+                .map(|v| (Some(v), all_rows.iter().copied().filter(|&r| &others[k].1[r] == v).collect()))
+                .collect(),
+        };
+        // Each facet's lines in parts of at most MAX_LINES, near-equal.
+        let mut parts: Vec<(Option<&String>, usize, usize, Vec<usize>)> = vec![];
+        for (v, rows) in &facets {
+            let lines = groups_of(rows, &line_cols);
+            let n_parts = lines.len().div_ceil(MAX_LINES).max(1);
+            let per = lines.len().div_ceil(n_parts).max(1);
+            for (p, chunk) in lines.chunks(per).enumerate() {
+                let mine: Vec<usize> = rows.iter().copied().filter(|&r| chunk.contains(&key(r, &line_cols))).collect();
+                parts.push((*v, p, n_parts, mine));
             }
+        }
+        if parts.len() > MAX_PARTS {
+            out.skipped.push(format!(
+                "no charts against `{x}`: its {} combinations of {} would take {} charts per column (at most \
+                 {MAX_PARTS}); draw a choice with `vtb plot peaks.parquet --x {x} --y COLUMN --by PARAMETER`",
+                groups_of(&all_rows, &all_cols).len(),
+                others.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(" x "),
+                parts.len()
+            ));
             continue;
         }
-        // Facets: one chart per value of the parameter with the fewest values.
-        let Some(k) = (0..others.len()).min_by_key(|&k| distinct(&others[k].1).len()) else { continue };
-        let (facet, facet_values) = (others[k].0, &others[k].1);
-        let rest: Vec<&(&str, Vec<String>)> =
-            others.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, o)| o).collect();
-        let fits = distinct(facet_values).iter().all(|v| {
-            let rows: Vec<usize> = all_rows.iter().copied().filter(|&r| &facet_values[r] == *v).collect();
-            combos(&rows, &rest) <= MAX_LINES
-        });
-        if !fits {
-            continue;
-        }
-        let by: Vec<&str> = rest.iter().map(|(n, _)| *n).collect();
-        for v in distinct(facet_values) {
-            let part = table.rows_where(|r| &facet_values[r] == v);
-            for y in &ys {
-                if let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) {
-                    chart.title = format!("{y} against {x}, {facet} = {v}");
+        let facet_name = facet.map(|k| others[k].0);
+        for y in &ys {
+            for (v, p, n_parts, rows) in &parts {
+                let part = table.rows_where(|r| rows.contains(&r));
+                let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) else { continue };
+                let mut stem = format!("{y}_vs_{x}");
+                let mut context = vec![];
+                if let (Some(f), Some(v)) = (facet_name, v) {
                     let tag: String =
                         v.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '_' }).collect();
-                    charts.push((format!("{y}_vs_{x}_{facet}_{tag}"), chart));
+                    stem.push_str(&format!("_{f}_{tag}"));
+                    context.push(format!("{f} = {v}"));
                 }
+                if *n_parts > 1 {
+                    stem.push_str(&format!("_part{}", p + 1));
+                    context.push(format!("lines part {} of {n_parts}", p + 1));
+                }
+                if !context.is_empty() {
+                    chart.subtitle = format!("{}; {}", context.join("; "), chart.subtitle);
+                }
+                out.charts.push((stem, chart));
             }
         }
     }
-    charts
+    out
 }
 
 /// Shades the band from each group's mean line to its p95 line on a chart of random-sample
 /// statistics ([`super::stats::chart_table`]: the series of one group differ only in
 /// `statistic = mean` / `statistic = p95`).
 pub fn shade_mean_to_p95(chart: &mut Chart) {
-    const MEAN: &str = "statistic = mean";
     for (i, s) in chart.series.iter().enumerate() {
-        if !s.label.contains(MEAN) {
+        let parts: Vec<&str> = s.label.split(", ").collect();
+        if !parts.contains(&"mean") {
             continue;
         }
-        let twin = s.label.replace(MEAN, "statistic = p95");
+        let twin: Vec<&str> = parts.iter().map(|p| if *p == "mean" { "p95" } else { p }).collect();
+        let twin = twin.join(", ");
         if let Some(j) = chart.series.iter().position(|t| t.label == twin) {
             chart.bands.push(Band { lower: i, upper: j });
         }
@@ -390,13 +471,14 @@ mod band_tests {
             |label: &str| Series { label: label.into(), x: vec![1.0, 2.0], y: vec![1.0, 2.0], peak_within: None };
         let mut chart = Chart {
             title: String::new(),
+            subtitle: String::new(),
             x_label: String::new(),
             y_label: String::new(),
             series: vec![
-                series("spectrum = german_low, statistic = mean"),
-                series("spectrum = german_high, statistic = mean"),
-                series("spectrum = german_low, statistic = p95"),
-                series("spectrum = german_high, statistic = p95"),
+                series("german_low, mean"),
+                series("german_high, mean"),
+                series("german_low, p95"),
+                series("german_high, p95"),
             ],
             levels: vec![],
             peak: PeakMark::None,
@@ -407,5 +489,61 @@ mod band_tests {
         };
         shade_mean_to_p95(&mut chart);
         assert_eq!(chart.bands, [Band { lower: 0, upper: 2 }, Band { lower: 1, upper: 3 }]);
+    }
+}
+
+#[cfg(test)]
+mod facet_tests {
+    use super::*;
+
+    /// A table of the grid `axes` (name, number of values), the peak `bridge_acc_ms2` set.
+    fn grid(axes: &[(&str, usize)]) -> (PeakTable, Vec<String>) {
+        let n: usize = axes.iter().map(|(_, k)| k).product();
+        let mut columns = vec![];
+        let mut stride = n;
+        for (name, k) in axes {
+            stride /= k;
+            let values = (0..n).map(|r| Some(((r / stride) % k) as f64 + 1.0)).collect();
+            columns.push((name.to_string(), ColumnData::Number(values)));
+        }
+        columns.push(("bridge_acc_ms2".into(), ColumnData::Number((0..n).map(|r| Some(r as f64)).collect())));
+        (PeakTable { columns }, axes.iter().map(|(a, _)| a.to_string()).collect())
+    }
+
+    fn stems(charts: &StudyCharts, x: &str) -> Vec<String> {
+        let prefix = format!("bridge_acc_ms2_vs_{x}");
+        charts.charts.iter().map(|(s, _)| s.clone()).filter(|s| s.starts_with(&prefix)).collect()
+    }
+
+    #[test]
+    fn every_axis_is_charted_faceted_and_split_as_needed() {
+        // 3 x 3 x 12: against `s` 9 lines fit one chart; against `a`, 36 lines are faceted
+        // by `b` (3 values) and each facet's 12 lines split in two parts of 6.
+        let (table, params) = grid(&[("a", 3), ("b", 3), ("s", 12)]);
+        let charts = study_charts(&table, &params, &[]);
+        assert_eq!(stems(&charts, "s"), ["bridge_acc_ms2_vs_s"]);
+        let against_a = stems(&charts, "a");
+        assert_eq!(against_a.len(), 6, "{against_a:?}");
+        assert!(against_a.contains(&"bridge_acc_ms2_vs_a_b_2_part2".to_string()), "{against_a:?}");
+        for (stem, chart) in charts.charts.iter().filter(|(s, _)| s.contains("_vs_a")) {
+            assert_eq!(chart.series.len(), 6, "{stem}");
+            assert!(chart.subtitle.starts_with("b = "), "{stem}: {}", chart.subtitle);
+        }
+        assert!(charts.skipped.is_empty(), "{:?}", charts.skipped);
+        // Every row is in exactly one part of the charts against `a`.
+        let points: usize =
+            charts.charts.iter().filter(|(s, _)| s.contains("_vs_a")).flat_map(|(_, c)| &c.series).map(|s| s.x.len()).sum();
+        assert_eq!(points, table.n_rows());
+    }
+
+    #[test]
+    fn an_axis_that_would_need_too_many_charts_is_skipped_with_a_reason() {
+        // Against `x`: 3 x 10 x 10 = 300 lines, faceted by `a` into 100-line facets of 10
+        // parts each: 30 charts, more than MAX_PARTS.
+        let (table, params) = grid(&[("a", 3), ("b", 10), ("c", 10), ("x", 3)]);
+        let charts = study_charts(&table, &params, &[]);
+        assert!(stems(&charts, "x").is_empty());
+        let why = charts.skipped.iter().find(|s| s.contains("`x`")).expect("the skip is said");
+        assert!(why.contains("300 combinations") && why.contains("vtb plot"), "{why}");
     }
 }

@@ -79,7 +79,25 @@ pub fn describe(column: &str) -> String {
     }
 }
 
-fn lowercase_first(text: &str) -> String {
+/// A column as a chart's axis title, with its unit: a peak column's short label
+/// ("Bridge deck acceleration (m/s²)"), else its description.
+pub fn axis_title(column: &str) -> String {
+    match PEAK_COLUMNS.iter().find(|c| c.name == column) {
+        Some(c) => c.axis.to_string(),
+        None => describe(column),
+    }
+}
+
+/// `text` without a trailing unit in parentheses: "Train speed (m/s)" -> "Train speed".
+pub fn without_unit(text: &str) -> &str {
+    match text.rfind(" (") {
+        Some(i) if text.ends_with(')') => &text[..i],
+        _ => text,
+    }
+}
+
+/// `text` with its first letter in lower case.
+pub fn lowercase_first(text: &str) -> String {
     let mut chars = text.chars();
     match chars.next() {
         Some(c) => c.to_lowercase().chain(chars).collect(),

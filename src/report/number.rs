@@ -26,6 +26,16 @@ pub fn significant(value: f64, digits: usize) -> String {
     text
 }
 
+/// `value` to `digits` significant digits without trailing zeros: `60`, `27.78`, `100`.
+pub fn plain(value: f64, digits: usize) -> String {
+    let text = significant(value, digits);
+    if text.contains('.') && !text.contains('e') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
 /// The decimals that resolve a time step of `time_step_s`: those of its decade (5 ms ->
 /// 3, 0.2 ms -> 4), so that step times are kept exactly and float noise
 /// (`1.4000000000000001`) goes.
@@ -59,6 +69,9 @@ mod tests {
         assert_eq!(significant(9.9996, 4), "10.00");
         assert_eq!(significant(0.0, 4), "0");
         assert_eq!(significant(1.5e-7, 3), "1.50e-7");
+        assert_eq!(plain(60.0, 4), "60");
+        assert_eq!(plain(27.7778, 4), "27.78");
+        assert_eq!(plain(100.0, 4), "100");
     }
 
     #[test]

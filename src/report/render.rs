@@ -29,8 +29,9 @@ pub struct Series {
 }
 
 /// Which extreme of each series to mark with a dot and its value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PeakMark {
+    #[default]
     None,
     /// The largest value (a downward displacement, the largest contact force).
     Max,
@@ -55,9 +56,12 @@ pub struct Band {
     pub upper: usize,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Chart {
     pub title: String,
+    /// A line (or two) of context under the title: the case, its speed, where it is
+    /// observed; the other parameters' values.
+    pub subtitle: String,
     /// Axis descriptions, with units.
     pub x_label: String,
     pub y_label: String,
@@ -148,24 +152,210 @@ fn short(v: f64) -> String {
     if v == 0.0 || (1e-3..1e5).contains(&v.abs()) { format!("{v:.3}") } else { format!("{v:.3e}") }
 }
 
-type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
-
-/// Width of the legend panel right of the plot (px): enough for the longest entry.
-fn legend_width_px(chart: &Chart) -> u32 {
-    let longest = chart
-        .series
-        .iter()
-        .map(|s| s.label.chars().count())
-        .chain(chart.levels.iter().map(|l| l.label.chars().count() + 10))
-        .max()
-        .unwrap_or(0);
-    (longest as u32 * 8 + 60).clamp(150, 440)
+/// A box on the canvas in pixels: `x0..x1` by `y0..y1` (top-left inclusive, bottom-right
+/// exclusive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rect {
+    pub x0: i32,
+    pub y0: i32,
+    pub x1: i32,
+    pub y1: i32,
 }
 
-/// Draws `chart`: title, the plot (bounds as dashed levels, each series with its peaks
-/// marked), the legend beside it.
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> DrawResult<DB::ErrorType> {
+impl Rect {
+    pub fn new(x0: i32, y0: i32, w: i32, h: i32) -> Self {
+        Self { x0, y0, x1: x0 + w, y1: y0 + h }
+    }
+
+    pub fn intersects(&self, o: &Rect) -> bool {
+        self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
+    }
+
+    pub fn inside(&self, o: &Rect) -> bool {
+        self.x0 >= o.x0 && self.y0 >= o.y0 && self.x1 <= o.x1 && self.y1 <= o.y1
+    }
+}
+
+/// What a drawn piece of text is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextKind {
+    Title,
+    Subtitle,
+    Legend,
+    PeakLabel,
+}
+
+/// Where a chart's texts were put: what the visual tests measure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placed {
+    pub canvas: Rect,
+    /// The plotting area (inside the axes).
+    pub plot: Rect,
+    /// Every text that was placed, with the box it takes.
+    pub texts: Vec<(TextKind, String, Rect)>,
+}
+
+const TITLE_PX: u32 = 22;
+const SUBTITLE_PX: u32 = 14;
+const LEGEND_PX: u32 = 14;
+const PEAK_PX: u32 = 13;
+/// Space around the canvas's edge that nothing is drawn into (px).
+const EDGE_PX: i32 = 8;
+
+fn font_ref() -> Option<ab_glyph::FontRef<'static>> {
+    ab_glyph::FontRef::try_from_slice(FONT).ok()
+}
+
+/// `text` with each character the bundled font has no glyph for (an emoji, say) shown as
+/// `?`, so that no label draws as empty boxes.
+pub fn drawable(text: &str) -> String {
+    use ab_glyph::Font;
+    let Some(font) = font_ref() else { return text.to_string() };
+    text.chars().map(|c| if c.is_whitespace() || font.glyph_id(c).0 != 0 { c } else { '?' }).collect()
+}
+
+/// Width and height (px) of `text` at `size` px with the bundled font, as plotters lays
+/// it out (advances and kerning), the height one line.
+pub fn text_size_px(text: &str, size: u32) -> (i32, i32) {
+    use ab_glyph::{Font, ScaleFont};
+    let Some(font) = font_ref() else { return ((text.chars().count() as u32 * size / 2) as i32, size as i32) };
+    let scaled = font.as_scaled(size as f32);
+    let (mut width, mut prev) = (0f32, None);
+    for c in text.chars() {
+        let id = scaled.glyph_id(c);
+        if let Some(p) = prev {
+            width += scaled.kern(p, id);
+        }
+        width += scaled.h_advance(id);
+        prev = Some(id);
+    }
+    (width.ceil() as i32, size as i32)
+}
+
+/// The box a text drawn at `(x, y)` takes: plotters puts the baseline half a size below
+/// `y`, ascenders reach about a quarter size above it, descenders a quarter below the
+/// baseline.
+fn text_box(x: i32, y: i32, text: &str, size: u32) -> Rect {
+    let (w, _) = text_size_px(text, size);
+    let s = size as i32;
+    Rect { x0: x, y0: y - s / 3, x1: x + w, y1: y + s * 4 / 5 }
+}
+
+/// `text` cut to at most `max_px` wide, with `…` where it was cut.
+fn fit_text(text: &str, size: u32, max_px: i32) -> String {
+    if text_size_px(text, size).0 <= max_px {
+        return text.to_string();
+    }
+    let chars: Vec<char> = text.chars().collect();
+    let (mut lo, mut hi) = (0, chars.len());
+    while lo < hi {
+        let mid = (lo + hi).div_ceil(2);
+        let candidate: String = chars[..mid].iter().collect::<String>() + "…";
+        if text_size_px(&candidate, size).0 <= max_px { lo = mid } else { hi = mid - 1 }
+    }
+    chars[..lo].iter().collect::<String>().trim_end().to_string() + "…"
+}
+
+/// `text` broken into lines of at most `max_px`, at spaces (at most `max_lines`, the last
+/// cut with `…`).
+fn wrap_text(text: &str, size: u32, max_px: i32, max_lines: usize) -> Vec<String> {
+    let mut lines: Vec<String> = vec![];
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let candidate = if line.is_empty() { word.to_string() } else { format!("{line} {word}") };
+        if text_size_px(&candidate, size).0 <= max_px || line.is_empty() {
+            line = candidate;
+        } else {
+            lines.push(std::mem::take(&mut line));
+            line = word.to_string();
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    if lines.len() > max_lines {
+        let rest = lines[max_lines - 1..].join(" ");
+        lines.truncate(max_lines - 1);
+        lines.push(rest);
+    }
+    lines.into_iter().map(|l| fit_text(&l, size, max_px)).collect()
+}
+
+/// One legend entry: a line sample (dashed for a level) and its words.
+struct LegendEntry {
+    text: String,
+    colour: RGBColor,
+    dashed: bool,
+}
+
+const LEGEND_SAMPLE_PX: i32 = 28;
+const LEGEND_GAP_PX: i32 = 22;
+const LEGEND_ROW_PX: i32 = 22;
+
+fn legend_entries(chart: &Chart) -> Vec<LegendEntry> {
+    let max_text = WIDTH_PX as i32 - 2 * EDGE_PX - LEGEND_SAMPLE_PX - 8;
+    let mut entries: Vec<LegendEntry> = chart
+        .series
+        .iter()
+        .enumerate()
+        .map(|(k, s)| LegendEntry {
+            text: fit_text(&drawable(&s.label), LEGEND_PX, max_text),
+            colour: colour(k),
+            dashed: false,
+        })
+        .collect();
+    // A level's value first: a long clause is cut at the end, never the value.
+    entries.extend(chart.levels.iter().map(|l| LegendEntry {
+        // "max = 3.5 (EN 1990 A2 ...)": the value before the clause.
+        text: fit_text(
+            &drawable(&match l.label.split_once(" (") {
+                Some((head, rest)) => format!("{head} = {} ({rest}", short(l.y)),
+                None => format!("{} = {}", l.label, short(l.y)),
+            }),
+            LEGEND_PX,
+            max_text,
+        ),
+        colour: LEVEL_COLOUR,
+        dashed: true,
+    }));
+    entries
+}
+
+/// The legend's entries packed into rows across the canvas: each entry's top-left corner.
+fn legend_layout(entries: &[LegendEntry], top: i32) -> Vec<(i32, i32)> {
+    let right = WIDTH_PX as i32 - EDGE_PX;
+    let (mut x, mut y) = (EDGE_PX + 4, top);
+    let mut at = vec![];
+    for e in entries {
+        let w = LEGEND_SAMPLE_PX + 8 + text_size_px(&e.text, LEGEND_PX).0;
+        if x > EDGE_PX + 4 && x + w > right {
+            x = EDGE_PX + 4;
+            y += LEGEND_ROW_PX;
+        }
+        at.push((x, y));
+        x += w + LEGEND_GAP_PX;
+    }
+    at
+}
+
+/// Rows the legend takes.
+fn legend_rows(entries: &[LegendEntry]) -> i32 {
+    let at = legend_layout(entries, 0);
+    at.last().map_or(0, |(_, y)| y / LEGEND_ROW_PX + 1)
+}
+
+const LEVEL_COLOUR: RGBColor = RGBColor(200, 0, 0);
+
+/// Draws `chart`: title and subtitle, the plot (bounds as dashed levels, each series with
+/// its peaks marked and labelled where the label collides with nothing), the legend in
+/// rows under the plot; returns where each text went.
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> Result<Placed, DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
+    let canvas = Rect::new(0, 0, WIDTH_PX as i32, HEIGHT_PX as i32);
+    let mut texts: Vec<(TextKind, String, Rect)> = vec![];
     let finite = |s: &Series| -> Vec<(f64, f64)> {
         s.x.iter().zip(&s.y).filter(|(x, y)| x.is_finite() && y.is_finite()).map(|(&x, &y)| (x, y)).collect()
     };
@@ -177,24 +367,55 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
         y_lo = y_lo.min(l.y);
         y_hi = y_hi.max(l.y);
     }
-    let (x_range, y_range) = (padded(x_lo, x_hi), padded(y_lo, y_hi));
-    // Title across the top, the plot on the left, the legend in its own panel on the
-    // right, so no entry ever covers data.
-    let body = root.margin(10, 0, 0, 0).titled(&chart.title, ("sans-serif", 22))?;
-    let (plot_area, legend_area) = body.split_horizontally(WIDTH_PX - legend_width_px(chart));
+    let (x_range, mut y_range) = (padded(x_lo, x_hi), padded(y_lo, y_hi));
+    if chart.peak != PeakMark::None {
+        // Head room for the peak labels above the highest line.
+        y_range.1 += 0.12 * (y_range.1 - y_range.0);
+    }
+
+    // Title and subtitle, centred.
+    let width = WIDTH_PX as i32 - 2 * EDGE_PX;
+    let mut top = EDGE_PX + 4;
+    let title = fit_text(&drawable(&chart.title), TITLE_PX, width);
+    let tw = text_size_px(&title, TITLE_PX).0;
+    let title_at = ((WIDTH_PX as i32 - tw) / 2, top);
+    root.draw(&Text::new(title.clone(), title_at, ("sans-serif", TITLE_PX).into_font()))?;
+    texts.push((TextKind::Title, title.clone(), text_box(title_at.0, title_at.1, &title, TITLE_PX)));
+    top += TITLE_PX as i32 + 6;
+    if !chart.subtitle.is_empty() {
+        for line in wrap_text(&drawable(&chart.subtitle), SUBTITLE_PX, width, 2) {
+            let lw = text_size_px(&line, SUBTITLE_PX).0;
+            let at = ((WIDTH_PX as i32 - lw) / 2, top);
+            root.draw(&Text::new(
+                line.clone(),
+                at,
+                ("sans-serif", SUBTITLE_PX).into_font().color(&RGBColor(80, 80, 80)),
+            ))?;
+            texts.push((TextKind::Subtitle, line.clone(), text_box(at.0, at.1, &line, SUBTITLE_PX)));
+            top += SUBTITLE_PX as i32 + 5;
+        }
+    }
+
+    // The legend under the plot, as many rows as it needs.
+    let entries = legend_entries(chart);
+    let legend_h = if entries.is_empty() { 0 } else { legend_rows(&entries) * LEGEND_ROW_PX + 6 };
+    let legend_top = HEIGHT_PX as i32 - EDGE_PX - legend_h + 4;
+    let plot_area = root.clone().shrink((0, top), (WIDTH_PX, (legend_top - 4 - top).max(100) as u32));
     let mut ctx = ChartBuilder::on(&plot_area)
         .margin(12)
         .x_label_area_size(48)
-        .y_label_area_size(80)
+        .y_label_area_size(84)
         .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
     ctx.configure_mesh()
-        .x_desc(chart.x_label.as_str())
-        .y_desc(chart.y_label.as_str())
+        .x_desc(drawable(&chart.x_label))
+        .y_desc(drawable(&chart.y_label))
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 16))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    let level_style = ShapeStyle::from(&RGBColor(200, 0, 0)).stroke_width(2);
+    let (px, py) = ctx.plotting_area().get_pixel_range();
+    let plot = Rect { x0: px.start, y0: py.start, x1: px.end, y1: py.end };
+    let level_style = ShapeStyle::from(&LEVEL_COLOUR).stroke_width(2);
     for level in &chart.levels {
         ctx.draw_series(DashedLineSeries::new([(x_range.0, level.y), (x_range.1, level.y)], 10, 6, level_style))?;
     }
@@ -204,6 +425,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
         ctx.draw_series([Polygon::new(outline, colour(band.lower).mix(0.18).filled())])?;
     }
     // The first series is drawn last, on top: it is usually the reference (smooth track).
+    let mut marks: Vec<(usize, (f64, f64))> = vec![];
     for (i, pts) in points.iter().enumerate().rev() {
         let c = colour(i);
         let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
@@ -213,18 +435,66 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Chart) -> Dra
         if chart.markers {
             ctx.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
         }
-        for (x, y) in peak_marks(chart, i, pts) {
-            // Labels of different series are staggered by a row, so equal peaks stay legible.
-            let text = format!("{} {} at {} {}", short(y), chart.y_unit, short(x), chart.x_unit);
-            let label = EmptyElement::at((x, y))
-                + Circle::new((0, 0), 5, c.filled())
-                + Text::new(text, (10, -7 + 17 * i as i32), ("sans-serif", 14).into_font().color(&c));
-            ctx.draw_series([label])?;
+        for p in peak_marks(chart, i, pts) {
+            ctx.draw_series([Circle::new(p, 5, c.filled())])?;
+            marks.push((i, p));
         }
     }
-    draw_legend(&legend_area, chart, level_style)?;
+    // Peak labels: each beside its dot, inside the plotting area, clear of the other
+    // labels and dots; the first free place of a ring of candidates around the dot.
+    let dots: Vec<Rect> = marks
+        .iter()
+        .map(|(_, p)| {
+            let (x, y) = ctx.backend_coord(p);
+            Rect { x0: x - 6, y0: y - 6, x1: x + 7, y1: y + 7 }
+        })
+        .collect();
+    marks.sort_by_key(|(i, _)| *i);
+    let mut taken: Vec<Rect> = vec![];
+    for (i, p) in &marks {
+        let text = format!("{} {} at {} {}", short(p.1), chart.y_unit, short(p.0), chart.x_unit);
+        let (w, h) = text_size_px(&text, PEAK_PX);
+        let (x, y) = ctx.backend_coord(p);
+        let inside = Rect { x0: plot.x0 + 2, y0: plot.y0 + 2, x1: plot.x1 - 2, y1: plot.y1 - 2 };
+        let mut best: Option<(Rect, (i32, i32))> = None;
+        'search: for ring in 0..14 {
+            let dy = ring * (h + 3);
+            for (ox, oy) in [(10, -h - 4 - dy), (10, 6 + dy), (-w - 10, -h - 4 - dy), (-w - 10, 6 + dy)] {
+                let at = (x + ox, y + oy + h / 3);
+                let r = text_box(at.0, at.1, &text, PEAK_PX);
+                let free = r.inside(&inside) && !taken.iter().chain(&dots).any(|t| t.intersects(&r));
+                if free {
+                    best = Some((r, at));
+                    break 'search;
+                }
+            }
+        }
+        // Nowhere free (a crowded chart): the nearest place inside the plot.
+        let (r, at) = best.unwrap_or_else(|| {
+            let ax = (x + 10).min(inside.x1 - w).max(inside.x0);
+            let ay = (y - h).min(inside.y1 - h).max(inside.y0 + h / 3);
+            (text_box(ax, ay, &text, PEAK_PX), (ax, ay))
+        });
+        root.draw(&Text::new(text.clone(), at, ("sans-serif", PEAK_PX).into_font().color(&colour(*i))))?;
+        taken.push(r);
+        texts.push((TextKind::PeakLabel, text, r));
+    }
+    // The legend.
+    let font = ("sans-serif", LEGEND_PX).into_font();
+    for (e, (x, y)) in entries.iter().zip(legend_layout(&entries, legend_top)) {
+        let mid = y + LEGEND_PX as i32 / 3;
+        if e.dashed {
+            root.draw(&PathElement::new([(x, mid), (x + 11, mid)], level_style))?;
+            root.draw(&PathElement::new([(x + 17, mid), (x + LEGEND_SAMPLE_PX, mid)], level_style))?;
+        } else {
+            root.draw(&PathElement::new([(x, mid), (x + LEGEND_SAMPLE_PX, mid)], e.colour.stroke_width(3)))?;
+        }
+        let tx = x + LEGEND_SAMPLE_PX + 8;
+        root.draw(&Text::new(e.text.clone(), (tx, y), font.clone()))?;
+        texts.push((TextKind::Legend, e.text.clone(), text_box(tx, y, &e.text, LEGEND_PX)));
+    }
     root.present()?;
-    Ok(())
+    Ok(Placed { canvas, plot, texts })
 }
 
 /// The points of series `i` to mark as its peaks (inside its peak window, if it has one).
@@ -249,28 +519,6 @@ fn peak_marks(chart: &Chart, i: usize, pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
     marks
 }
 
-/// The legend in its panel: one row per series, then one per level.
-fn draw_legend<DB: DrawingBackend>(
-    legend_area: &DrawingArea<DB, Shift>,
-    chart: &Chart,
-    level_style: ShapeStyle,
-) -> DrawResult<DB::ErrorType> {
-    let font = ("sans-serif", 14).into_font();
-    let row = |k: usize| 30 + 24 * k as i32;
-    for (k, s) in chart.series.iter().enumerate() {
-        let c = colour(k);
-        legend_area.draw(&PathElement::new([(8, row(k)), (36, row(k))], c.stroke_width(3)))?;
-        legend_area.draw(&Text::new(s.label.as_str(), (44, row(k) - 8), font.clone()))?;
-    }
-    for (j, l) in chart.levels.iter().enumerate() {
-        let y = row(chart.series.len() + j);
-        legend_area.draw(&PathElement::new([(8, y), (20, y)], level_style))?;
-        legend_area.draw(&PathElement::new([(26, y), (36, y)], level_style))?;
-        legend_area.draw(&Text::new(format!("{} = {}", l.label, short(l.y)), (44, y - 8), font.clone()))?;
-    }
-    Ok(())
-}
-
 /// The chart as SVG text.
 pub fn svg(chart: &Chart) -> anyhow::Result<String> {
     register_font();
@@ -284,18 +532,23 @@ pub fn svg(chart: &Chart) -> anyhow::Result<String> {
 
 /// The chart as PNG bytes.
 pub fn png(chart: &Chart) -> anyhow::Result<Vec<u8>> {
+    Ok(png_placed(chart)?.0)
+}
+
+/// The chart as PNG bytes, with where its texts were put.
+pub fn png_placed(chart: &Chart) -> anyhow::Result<(Vec<u8>, Placed)> {
     use image::ImageEncoder;
     register_font();
     let mut rgb = vec![0u8; (WIDTH_PX * HEIGHT_PX * 3) as usize];
-    {
+    let placed = {
         let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH_PX, HEIGHT_PX)).into_drawing_area();
-        draw(&root, chart).map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", chart.title))?;
-    }
+        draw(&root, chart).map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", chart.title))?
+    };
     let mut bytes = vec![];
     image::codecs::png::PngEncoder::new(&mut bytes)
         .write_image(&rgb, WIDTH_PX, HEIGHT_PX, image::ColorType::Rgb8)
         .map_err(|e| anyhow::anyhow!("cannot encode `{}` as PNG: {e}", chart.title))?;
-    Ok(bytes)
+    Ok((bytes, placed))
 }
 
 /// Writes `<base>.png` and `<base>.svg`; returns their paths.

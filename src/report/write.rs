@@ -154,23 +154,29 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable) -> Resul
     // band between them shaded, not one line per sample.
     let sampled = super::stats::statistics_table(table, &study.columns)
         .map(|stats| super::stats::chart_table(&stats, &study.columns));
-    let charts = match &sampled {
+    let drawn = match &sampled {
         Some((t, params)) => {
-            let mut charts = super::charts::study_charts(t, params, study.bounds());
-            charts.iter_mut().for_each(|(_, c)| super::charts::shade_mean_to_p95(c));
-            charts
+            let mut drawn = super::charts::study_charts(t, params, study.bounds());
+            drawn.charts.iter_mut().for_each(|(_, c)| super::charts::shade_mean_to_p95(c));
+            drawn
         }
         None => super::charts::study_charts(table, &study.columns, study.bounds()),
     };
-    if charts.is_empty() {
-        return Ok(String::new());
+    let mut text = String::new();
+    if !drawn.charts.is_empty() {
+        let dir = folder.plots_dir();
+        std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        text.push_str("\n## Charts\n\nPeaks against each swept parameter (PNG beside each SVG):\n\n");
+        for (stem, chart) in &drawn.charts {
+            super::render::write_chart(&dir.join(stem), chart)?;
+            text.push_str(&format!("![{}](plots/{stem}.svg)\n", chart.title));
+        }
     }
-    let dir = folder.plots_dir();
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut text = "\n## Charts\n\nPeaks against each swept parameter (PNG beside each SVG):\n\n".to_string();
-    for (stem, chart) in &charts {
-        super::render::write_chart(&dir.join(stem), chart)?;
-        text.push_str(&format!("![{}](plots/{stem}.svg)\n", chart.title));
+    if !drawn.skipped.is_empty() {
+        text.push_str("\n### Charts not drawn\n\n");
+        for s in &drawn.skipped {
+            text.push_str(&format!("- {s}\n"));
+        }
     }
     Ok(text)
 }
