@@ -373,3 +373,16 @@ fn parse_junit(xml: &str) -> Junit {
     }
     j
 }
+
+#[test]
+fn the_readme_shows_the_shipped_paper_summary() {
+    // The README's table is the committed output of the paper study, not a copy that drifts.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let summary = std::fs::read_to_string(root.join("results/paper-table1/summary.md")).unwrap();
+    let start = summary.find("| response | type1-smooth").expect("the Table-1 layout");
+    let table = &summary[start..start + summary[start..].find("\n\n").unwrap()];
+    assert!(readme.contains(table), "README.md's paper table differs from results/paper-table1/summary.md");
+    let chart = "results/speed-sweep/plots/bridge_acc_en_ms2_vs_speed_ms.png";
+    assert!(readme.contains(chart) && root.join(chart).is_file(), "the README's chart is a shipped output");
+}

@@ -124,10 +124,15 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             let where_: Vec<String> = found[i].iter().map(|(k, _)| parts[*k].dir().to_string()).collect();
             why.push(format!("case {} is in {}", study.cases[i].name, where_.join(" and ")));
         }
-        eprintln!("error: cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
+        let message = format!("cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
+        eprintln!("error: {message}");
         // Cases that are in no part did not run (1); a case in two parts is a mistake in
         // the folders given (2).
-        return Ok(ExitCode::from(if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE }));
+        let code = if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE };
+        if args.json {
+            println!("{}", crate::report::verdict::error_json(&message, code));
+        }
+        return Ok(ExitCode::from(code));
     }
     let outcomes: Vec<CaseOutcome> = study
         .cases

@@ -531,8 +531,13 @@ mod facet_tests {
         }
         assert!(charts.skipped.is_empty(), "{:?}", charts.skipped);
         // Every row is in exactly one part of the charts against `a`.
-        let points: usize =
-            charts.charts.iter().filter(|(s, _)| s.contains("_vs_a")).flat_map(|(_, c)| &c.series).map(|s| s.x.len()).sum();
+        let points: usize = charts
+            .charts
+            .iter()
+            .filter(|(s, _)| s.contains("_vs_a"))
+            .flat_map(|(_, c)| &c.series)
+            .map(|s| s.x.len())
+            .sum();
         assert_eq!(points, table.n_rows());
     }
 

@@ -545,7 +545,10 @@ pub fn png_placed(chart: &Chart) -> anyhow::Result<(Vec<u8>, Placed)> {
         draw(&root, chart).map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", chart.title))?
     };
     let mut bytes = vec![];
-    image::codecs::png::PngEncoder::new(&mut bytes)
+    // Charts are flat colour: the best compression with adaptive filters makes them a
+    // quarter of the default's size, for a few milliseconds.
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Best, FilterType::Adaptive)
         .write_image(&rgb, WIDTH_PX, HEIGHT_PX, image::ColorType::Rgb8)
         .map_err(|e| anyhow::anyhow!("cannot encode `{}` as PNG: {e}", chart.title))?;
     Ok((bytes, placed))

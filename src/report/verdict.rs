@@ -320,8 +320,9 @@ impl Verdict {
     }
 }
 
-/// The `--json` document of a command that could not run (usage, input or I/O error):
-/// the same schema, with `outcome = "error"` and the message.
+/// The `--json` document of a command that could not run (usage, input or I/O error, or
+/// shards that cannot be merged): the same schema, with `outcome = "error"`, the exit
+/// code and the message.
 pub fn error_json(message: &str, exit_code: u8) -> String {
     let doc = serde_json::json!({
         "schema": JSON_SCHEMA,
