@@ -148,7 +148,7 @@ pub struct VerdictArgs {
     pub quiet: bool,
     /// Print the verdict as JSON on stdout: outcome, exit code, bounds, violations with
     /// case names and values, failed cases, warnings, output paths (README,
-    /// "Machine-readable verdicts").
+    /// "Verdicts for CI").
     #[arg(long)]
     pub json: bool,
     /// Write a JUnit XML report to FILE: one test case per bound that holds and per

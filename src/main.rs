@@ -3,7 +3,19 @@ use std::process::ExitCode;
 use vtb::app::EXIT_USAGE;
 
 fn main() -> ExitCode {
-    let cli = vtb::cli::Cli::parse();
+    let cli = match vtb::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version are not errors; a bad argument is exit 2, and with --json
+            // its document too.
+            if e.use_stderr() && std::env::args().any(|a| a == "--json") {
+                let _ = e.print();
+                println!("{}", vtb::report::verdict::error_json(&e.to_string(), EXIT_USAGE));
+                return ExitCode::from(EXIT_USAGE);
+            }
+            e.exit();
+        }
+    };
     let json = cli.command.wants_json();
     match vtb::app::execute(cli.command) {
         Ok(code) => code,

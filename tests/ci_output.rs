@@ -5,7 +5,7 @@
 //! TEST GOAL: the real binary on a small study with two bounds (one broken, one held) and
 //! a study-wide time-step warning; the outputs are parsed (JSON by serde_json, the JUnit
 //! XML by quick-xml, the tables by polars) and checked against the table itself.
-//! Reference: README, "Machine-readable verdicts" (the JSON schema, the JUnit layout).
+//! Reference: README, "Verdicts for CI" (the JSON schema, the JUnit layout).
 
 mod common;
 
@@ -108,12 +108,17 @@ fn the_run_ends_with_one_line_per_bound_and_a_verdict() {
     assert!(o.stdout.is_empty());
     assert!(!e.contains("bound exceeded: case"), "{e}");
 
-    // --quiet: the verdict and nothing else.
-    let quiet = vtb(&["run", s.to_str().unwrap(), "--out", dir.join("quiet").to_str().unwrap(), "--quiet"]);
-    assert_eq!(code(&quiet), 3);
-    let q = err(&quiet);
-    assert_eq!(q.lines().count(), 1, "{q}");
-    assert!(q.starts_with("verdict: FAIL (bounds) (exit 3)"), "{q}");
+    // --quiet: the verdict and nothing else, also when resuming a finished run.
+    for extra in [&[][..], &["--resume"][..]] {
+        let mut args = vec!["run", s.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--quiet"];
+        args[3] = out.to_str().unwrap();
+        args.extend_from_slice(extra);
+        let quiet = vtb(&args);
+        assert_eq!(code(&quiet), 3);
+        let q = err(&quiet);
+        assert_eq!(q.lines().count(), 1, "{extra:?}: {q}");
+        assert!(q.starts_with("verdict: FAIL (bounds) (exit 3)"), "{q}");
+    }
 }
 
 #[test]
@@ -176,12 +181,14 @@ fn json_and_junit_say_what_the_table_says() {
     assert_eq!(report.testcases.len(), report.suite_tests, "tests= counts the test cases");
     assert_eq!(report.failures, 2);
     assert_eq!(report.suite_failures, 2);
-    assert!(report.testcases.iter().any(|(name, failed)| name == "bound bridge_disp_mm <= 100" && !failed));
+    assert_eq!(report.total_tests, report.testcases.len());
+    assert_eq!((report.errors, report.total_errors), (0, 0));
+    assert!(report.testcases.iter().any(|(name, failed)| name == "bound 2: bridge_disp_mm <= 100" && !failed));
     let failed: Vec<&String> = report.testcases.iter().filter(|(_, f)| *f).map(|(n, _)| n).collect();
     assert_eq!(failed.len(), 2);
     for (row, name) in NAMES.iter().enumerate().filter(|(row, _)| rail[*row] > limit) {
         assert!(
-            failed.iter().any(|n| **n == format!("bound rail_acc_ms2 <= {limit} / case {name}")),
+            failed.iter().any(|n| **n == format!("bound 1: rail_acc_ms2 <= {limit} / case {name}")),
             "{row}: {failed:?}"
         );
     }
@@ -193,6 +200,15 @@ fn json_and_junit_say_what_the_table_says() {
     assert_eq!(checked["violations"], doc["violations"]);
     assert_eq!(checked["bounds"], doc["bounds"]);
     assert_eq!(checked["warnings"], doc["warnings"], "the table is the study's: its warnings apply");
+
+    // --dry-run has no verdict to print: refused with --json.
+    let dry = vtb(&["run", s.to_str().unwrap(), "--dry-run", "--json"]);
+    assert_eq!(code(&dry), 2);
+    assert_eq!(serde_json::from_slice::<serde_json::Value>(&dry.stdout).unwrap()["outcome"], "error");
+    // A bad argument too.
+    let bad_arg = vtb(&["run", s.to_str().unwrap(), "--shard", "5/3", "--json"]);
+    assert_eq!(code(&bad_arg), 2);
+    assert_eq!(serde_json::from_slice::<serde_json::Value>(&bad_arg.stdout).unwrap()["outcome"], "error");
 
     // An input error is JSON too, with exit 2.
     let bad = vtb(&["check", "/no/such/peaks.parquet", "--bounds", s.to_str().unwrap(), "--json"]);
@@ -311,6 +327,10 @@ fn the_paper_study_shows_the_papers_values_beside_vtbs() {
 /// What the tests read from a JUnit report.
 struct Junit {
     root: String,
+    /// `tests=` and `errors=` of `<testsuites>`.
+    total_tests: usize,
+    total_errors: usize,
+    errors: usize,
     suites: usize,
     suite_tests: usize,
     suite_failures: usize,
@@ -325,8 +345,17 @@ fn parse_junit(xml: &str) -> Junit {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut stack: Vec<String> = vec![];
-    let mut j =
-        Junit { root: String::new(), suites: 0, suite_tests: 0, suite_failures: 0, failures: 0, testcases: vec![] };
+    let mut j = Junit {
+        root: String::new(),
+        total_tests: 0,
+        total_errors: 0,
+        errors: 0,
+        suites: 0,
+        suite_tests: 0,
+        suite_failures: 0,
+        failures: 0,
+        testcases: vec![],
+    };
     let attr = |e: &quick_xml::events::BytesStart, name: &str| -> Option<String> {
         e.attributes()
             .flatten()
@@ -349,7 +378,11 @@ fn parse_junit(xml: &str) -> Junit {
         let name = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
         let parent = stack.last().map(String::as_str);
         match (parent, name.as_str()) {
-            (None, "testsuites") => j.root = name.clone(),
+            (None, "testsuites") => {
+                j.root = name.clone();
+                j.total_tests = attr(&e, "tests").unwrap().parse().unwrap();
+                j.total_errors = attr(&e, "errors").unwrap().parse().unwrap();
+            }
             (Some("testsuites"), "testsuite") => {
                 j.suites += 1;
                 j.suite_tests += attr(&e, "tests").unwrap().parse::<usize>().unwrap();
@@ -362,8 +395,10 @@ fn parse_junit(xml: &str) -> Junit {
             (Some("testcase"), "failure" | "error") => {
                 assert!(attr(&e, "message").is_some());
                 j.failures += usize::from(name == "failure");
+                j.errors += usize::from(name == "error");
                 j.testcases.last_mut().unwrap().1 = true;
             }
+            (Some("testcase"), "skipped") => {}
             (Some("testsuite"), "system-out") => {}
             (p, n) => panic!("<{n}> inside {p:?} is not JUnit"),
         }
@@ -385,4 +420,40 @@ fn the_readme_shows_the_shipped_paper_summary() {
     assert!(readme.contains(table), "README.md's paper table differs from results/paper-table1/summary.md");
     let chart = "results/speed-sweep/plots/bridge_acc_en_ms2_vs_speed_ms.png";
     assert!(readme.contains(chart) && root.join(chart).is_file(), "the README's chart is a shipped output");
+}
+
+#[test]
+fn a_bound_on_a_statistic_without_samples_fails() {
+    // No `sample` axis: there is no p95 to check, and that is not a pass.
+    let dir = common::scratch("ci", "statistic");
+    let s = dir.join("stat.toml");
+    let rest = "[[axis]]\nname = \"speed_ms\"\nvalues = [20, 30]\n[[bound]]\ncolumn = \"car_body_acc_ms2\"\nstatistic = \"p95\"\nmax = 100.0\n";
+    std::fs::write(&s, common::small_study("stat", rest)).unwrap();
+    let o = vtb(&["run", s.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap(), "--json"]);
+    assert_eq!(code(&o), 3, "{}", err(&o));
+    assert!(err(&o).contains("no random-track samples"), "{}", err(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["violations"][0]["kind"], "missing");
+    assert_eq!(doc["bounds"][0]["passed"], false);
+}
+
+#[test]
+fn times_keep_a_step_that_is_not_a_round_number() {
+    // 1.5625 ms (what max_advance_per_step gives at 20 m/s): every time in the table is a
+    // whole number of steps, written with at most 7 decimals.
+    let dir = common::scratch("ci", "step");
+    let s = dir.join("step.toml");
+    let text = common::small_study("step", "[[axis]]\nname = \"speed_ms\"\nvalues = [20]\n")
+        .replace("[base]\n", "[base]\nrun.time_step_s = 0.0015625\n");
+    std::fs::write(&s, text).unwrap();
+    let out = dir.join("out");
+    let o = vtb(&["run", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    assert!(matches!(code(&o), 0 | 3), "{}", err(&o));
+    let table = frame(&out.join("peaks.parquet"));
+    let dt = 0.0015625;
+    for name in ["rail_acc_ms2_t_s", "bridge_disp_mm_t_s", "car_body_acc_ms2_t_s"] {
+        let t = table.column(name).unwrap().f64().unwrap().get(0).unwrap();
+        let k = (t / dt).round();
+        assert_eq!(t, k * dt, "{name} = {t} is step {k}");
+    }
 }

@@ -2,6 +2,7 @@
 
 use super::{load, report_verdict, study_warnings};
 use crate::cli::VerdictArgs;
+use crate::report::table::STATUS_OK;
 use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::{bounds::check_bounds, parquet::read_parquet};
 use anyhow::Result;
@@ -13,9 +14,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let table = read_parquet(table_path)?;
     let mut violations = check_bounds(&table, study.bounds());
     let stats = crate::report::stats::statistics_table(&table, &study.columns);
-    if let Some(stats) = &stats {
-        violations.extend(crate::report::bounds::check_statistic_bounds(stats, study.bounds()));
-    }
+    violations.extend(crate::report::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     if !args.quiet {
         eprintln!(
             "{}: {} rows, {} failed, {} bounds, {} violations",
@@ -31,7 +30,22 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let meta = crate::report::parquet::read_parquet_metadata(table_path)?;
     let fingerprint = meta.iter().find(|(k, _)| k == crate::report::parquet::META_FINGERPRINT).map(|(_, v)| v);
     let same_study = fingerprint.is_some_and(|f| *f == crate::study::fingerprint::study_fingerprint(&study));
-    let warnings = if same_study { study_warnings(&study) } else { vec![] };
+    let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
+    // Tension under rigid contact, as the rows say it (a run warns of it the same way).
+    let labels = table.case_labels();
+    let status = table.texts("status").unwrap_or(&[]);
+    let lost: Vec<String> = table
+        .texts("message")
+        .unwrap_or(&[])
+        .iter()
+        .enumerate()
+        .filter(|(i, m)| {
+            status.get(*i).is_some_and(|s| s.as_deref() == Some(STATUS_OK))
+                && m.as_deref().is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
+        })
+        .map(|(i, _)| labels[i].clone())
+        .collect();
+    warnings.extend(crate::report::warnings::contact_loss_warning(&lost));
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {}", w.line());
@@ -47,5 +61,5 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
         deny_warnings: args.deny_warnings,
     });
     verdict.outputs.insert("table".into(), table_path.display().to_string());
-    report_verdict(&mut verdict, args, 0.0)
+    report_verdict(verdict, args, 0.0)
 }

@@ -1,6 +1,8 @@
 //! `vtb merge`: shard folders checked against each other and joined into one table.
 
-use super::{EXIT_FAILED, EXIT_USAGE, UsageError, create_out_dir, lock_folder, write_results};
+use super::{
+    EXIT_FAILED, EXIT_USAGE, UsageError, create_out_dir, lock_folder, report_verdict, study_warnings, write_results,
+};
 use crate::report::manifest::{Manifest, MergedPart};
 use crate::report::write::TableFacts;
 use crate::report::{CaseRecord, StudyFolder};
@@ -102,6 +104,11 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
     let (parts, unusable) = read_parts(dirs)?;
     let study = common_study(&parts)?;
     let study_file = parts[0].manifest.study_file.clone();
+    if !args.quiet {
+        for w in study_warnings(&study) {
+            eprintln!("warning: {}", w.line());
+        }
+    }
 
     // Every case exactly once.
     let mut found: Vec<Vec<(usize, &CaseRecord)>> = vec![vec![]; study.cases.len()];
@@ -131,6 +138,9 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         let code = if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE };
         if args.json {
             println!("{}", crate::report::verdict::error_json(&message, code));
+        }
+        if let Some(file) = &args.junit {
+            crate::report::atomic::write_text(file, &crate::report::verdict::error_junit(&study.name, &message))?;
         }
         return Ok(ExitCode::from(code));
     }
@@ -169,9 +179,12 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
                 .collect(),
         ),
     };
-    for u in &unusable {
-        eprintln!("note: {u} (all its cases are in the other parts)");
+    if !args.quiet {
+        for u in &unusable {
+            eprintln!("note: {u} (all its cases are in the other parts)");
+        }
+        eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
-    eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
-    write_results(&folder, &study, &study.cases, &outcomes, &facts, args, vec![])
+    let verdict = write_results(&folder, &study, &study.cases, &outcomes, &facts, args, vec![])?;
+    report_verdict(verdict, args, facts.wall_s)
 }

@@ -79,9 +79,9 @@ fn study_warnings(study: &Study) -> Vec<WarningNote> {
 /// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
 pub const EXIT_INTERRUPTED: u8 = 130;
 
-/// Writes the finished table of `cases` into `folder` and reports its verdict (the
-/// bounds, the failed cases, the warnings: `args` says where and how); returns the exit
-/// code. `extra_warnings` are the run's own (a journal that could not be written).
+/// Writes the finished table of `cases` into `folder`; its verdict (the bounds, the failed
+/// cases, the warnings), for [`report_verdict`] once the caller is done. `extra_warnings`
+/// are the run's own (a journal that could not be written).
 fn write_results(
     folder: &StudyFolder,
     study: &Study,
@@ -90,7 +90,7 @@ fn write_results(
     facts: &TableFacts,
     args: &VerdictArgs,
     extra_warnings: Vec<WarningNote>,
-) -> Result<ExitCode> {
+) -> Result<Verdict> {
     let written = write::write_results(folder, study, cases, outcomes, facts)?;
     let mut warnings = written.warnings.clone();
     warnings.extend(extra_warnings);
@@ -124,12 +124,13 @@ fn write_results(
         outputs.push(("plots", path(folder.plots_dir())));
     }
     verdict.outputs.extend(outputs.into_iter().map(|(k, v)| (k.to_string(), v)));
-    report_verdict(&mut verdict, args, facts.wall_s)
+    Ok(verdict)
 }
 
 /// Prints the verdict (each bound's line and the verdict line on stderr; with `--json`
 /// the document on stdout), writes the `--junit` report; the exit code.
-fn report_verdict(verdict: &mut Verdict, args: &VerdictArgs, time_s: f64) -> Result<ExitCode> {
+fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, time_s: f64) -> Result<ExitCode> {
+    let verdict = &mut verdict;
     if let Some(file) = &args.junit {
         crate::report::atomic::write_text(file, &verdict.to_junit(time_s))
             .with_context(|| format!("cannot write the JUnit report {}", file.display()))?;

@@ -86,7 +86,11 @@ pub(super) fn plot_command(table_path: &Path, args: PlotArgs) -> Result<ExitCode
         );
     }
     // Beside the run's own charts, never over them (unless --force).
-    let stem = if by.is_empty() { format!("{y}_vs_{x}") } else { format!("{y}_vs_{x}_by_{}", by.join("_")) };
+    let mut stem = if by.is_empty() { format!("{y}_vs_{x}") } else { format!("{y}_vs_{x}_by_{}", by.join("_")) };
+    if stem.len() > 120 {
+        // A file name stays short however many parameters group the lines.
+        stem = format!("{y}_vs_{x}_by_{}_parameters", by.len());
+    }
     let base = out.unwrap_or_else(|| folder.plots_dir().join("custom").join(stem));
     let targets = [crate::report::atomic::with_suffix(&base, "png"), crate::report::atomic::with_suffix(&base, "svg")];
     if !force && let Some(t) = targets.iter().find(|t| t.exists()) {

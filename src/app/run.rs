@@ -23,7 +23,7 @@ pub(super) struct RunArgs {
 }
 
 /// The shard from `--shard`, else from a Slurm job array's environment.
-fn shard_of(given: Option<(usize, usize)>) -> Result<Option<(usize, usize)>> {
+fn shard_of(given: Option<(usize, usize)>, quiet: bool) -> Result<Option<(usize, usize)>> {
     if given.is_some() {
         return Ok(given);
     }
@@ -32,12 +32,14 @@ fn shard_of(given: Option<(usize, usize)>) -> Result<Option<(usize, usize)>> {
         (Some(i), Some(n)) => {
             let shard = crate::cli::parse_shard(&format!("{i}/{n}"))
                 .map_err(|e| anyhow::anyhow!("SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT = {i}/{n}: {e}"))?;
-            eprintln!(
-                "note: SLURM_ARRAY_TASK_ID = {i} and SLURM_ARRAY_TASK_COUNT = {n} are set, so this run is shard \
-                 {}/{} of the study, not the whole study (give --shard 0/1 to run it all); merge the shards' \
-                 folders with `vtb merge DIR... --out DIR`",
-                shard.0, shard.1
-            );
+            if !quiet {
+                eprintln!(
+                    "note: SLURM_ARRAY_TASK_ID = {i} and SLURM_ARRAY_TASK_COUNT = {n} are set, so this run is shard \
+                     {}/{} of the study, not the whole study (give --shard 0/1 to run it all); merge the shards' \
+                     folders with `vtb merge DIR... --out DIR`",
+                    shard.0, shard.1
+                );
+            }
             Ok(Some(shard))
         }
         _ => Ok(None),
@@ -66,7 +68,7 @@ fn thread_count(requested: usize) -> Result<usize> {
 pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let n_threads = thread_count(args.threads)?;
     let study = load(path, args.verdict.quiet)?;
-    let shard = shard_of(args.shard)?;
+    let shard = shard_of(args.shard, args.verdict.quiet)?;
     let cases = match shard {
         Some((i, n)) => crate::run::shard::shard_cases(&study, i, n),
         None => study.cases.clone(),
@@ -82,6 +84,9 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         );
     }
     if args.dry_run {
+        if args.verdict.json || args.verdict.junit.is_some() {
+            bail!("--dry-run runs nothing, so there is no verdict for --json or --junit: leave them out");
+        }
         print_dry_run(&study, &cases, shard);
         return Ok(ExitCode::from(EXIT_OK));
     }
@@ -95,7 +100,8 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         let file = folder.root().join(name);
         discard(&file).with_context(|| format!("cannot replace {}", file.display()))?;
     }
-    let (done, todo) = if args.resume { resumed(&folder, &cases)? } else { (vec![], cases.clone()) };
+    let (done, todo) =
+        if args.resume { resumed(&folder, &cases, args.verdict.quiet)? } else { (vec![], cases.clone()) };
 
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
@@ -117,12 +123,15 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         text: format!("{e}: an interruption now would lose finished cases"),
         cases: 0,
         first_case: String::new(),
-        every_case: true,
+        every_case: false,
     });
     if report.stopped {
         let given_out = (folder != default_folder).then_some(&folder);
         let finished = done.len() + report.outcomes.len();
-        print_interrupted(path, given_out, shard, finished, cases.len(), &folder);
+        let message = print_interrupted(path, given_out, shard, finished, cases.len(), &folder);
+        if args.verdict.json {
+            println!("{}", crate::report::verdict::interrupted_json(&message, EXIT_INTERRUPTED));
+        }
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
     let facts = TableFacts {
@@ -151,7 +160,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
             folder.root().display()
         );
     }
-    let code = write_results(
+    let mut verdict = write_results(
         &folder,
         &study,
         &cases,
@@ -160,11 +169,25 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         &args.verdict,
         journal_warning.into_iter().collect(),
     )?;
-    journal::clear(&folder).with_context(|| format!("cannot remove {}", folder.progress_dir().display()))?;
-    Ok(code)
+    // The table is written: the progress records have served. One that cannot be removed
+    // is a warning (a later --resume would reuse its cases), not a failed run.
+    if let Err(e) = journal::clear(&folder) {
+        let note = crate::report::warnings::WarningNote {
+            kind: "journal".into(),
+            text: format!("cannot remove {}: {e}", folder.progress_dir().display()),
+            cases: 0,
+            first_case: String::new(),
+            every_case: false,
+        };
+        if !args.verdict.quiet {
+            eprintln!("warning: {}", note.line());
+        }
+        verdict.add_warning(&note);
+    }
+    super::report_verdict(verdict, &args.verdict, wall_s)
 }
 
-/// What a stopped run kept, and the command that goes on with it.
+/// What a stopped run kept, and the command that goes on with it (printed, and returned).
 fn print_interrupted(
     path: &Path,
     given_out: Option<&StudyFolder>,
@@ -172,7 +195,7 @@ fn print_interrupted(
     finished: usize,
     n_cases: usize,
     folder: &StudyFolder,
-) {
+) -> String {
     let mut resume = format!("vtb run {} --resume", path.display());
     if let Some(out) = given_out {
         resume.push_str(&format!(" --out {}", out.root().display()));
@@ -180,12 +203,14 @@ fn print_interrupted(
     if let Some((i, n)) = shard {
         resume.push_str(&format!(" --shard {i}/{n}"));
     }
-    eprintln!(
+    let message = format!(
         "interrupted: {finished} of {n_cases} cases finished and are kept in {}; no table was written. `{resume}` runs \
          the other {}.",
         folder.progress_dir().display(),
         n_cases - finished
     );
+    eprintln!("{message}");
+    message
 }
 
 /// `--dry-run`: the cases and what each sets, one line each.
@@ -205,7 +230,7 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
 
 /// The cases an interrupted (or finished) run of the same models already did, and the
 /// cases left to run.
-fn resumed(folder: &StudyFolder, cases: &[StudyCase]) -> Result<(Vec<CaseOutcome>, Vec<StudyCase>)> {
+fn resumed(folder: &StudyFolder, cases: &[StudyCase], quiet: bool) -> Result<(Vec<CaseOutcome>, Vec<StudyCase>)> {
     let (records, torn) = journal::read_records(folder, true)
         .with_context(|| format!("cannot read {}", folder.progress_dir().display()))?;
     let (mut done, mut todo) = (vec![], vec![]);
@@ -214,6 +239,9 @@ fn resumed(folder: &StudyFolder, cases: &[StudyCase]) -> Result<(Vec<CaseOutcome
             Some(r) => done.push(r.outcome(c.index)),
             None => todo.push(c.clone()),
         }
+    }
+    if quiet {
+        return Ok((done, todo));
     }
     eprintln!(
         "resuming {}: {} of {} cases already done, {} to run{}",

@@ -68,11 +68,26 @@ impl std::fmt::Display for Violation {
 }
 
 /// Every violation of the bounds on a statistic, on the statistics table `stats` (rows
-/// named by their parameters), bounds in file order.
-pub fn check_statistic_bounds(stats: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
+/// named by their parameters), bounds in file order. Without statistics (a table without
+/// a `sample` column) such a bound cannot be checked, and fails.
+pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Vec<Violation> {
     let mut out = vec![];
     for (k, b) in bounds.iter().enumerate() {
         let Some(stat) = &b.statistic else { continue };
+        let Some(stats) = stats else {
+            out.push(Violation {
+                case: None,
+                bound: k,
+                column: format!("{}_{stat}", b.column),
+                breach: Breach::Missing {
+                    why:
+                        "the table has no random-track samples (no `sample` column), so there is no statistic to check"
+                            .into(),
+                },
+                clause: b.clause.clone(),
+            });
+            continue;
+        };
         let derived = Bound { column: format!("{}_{stat}", b.column), statistic: None, ..b.clone() };
         out.extend(
             check_bounds(stats, std::slice::from_ref(&derived)).into_iter().map(|v| Violation { bound: k, ..v }),

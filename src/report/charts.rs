@@ -304,6 +304,9 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
     })
 }
 
+/// The parameter that tells a statistics table's mean rows from its p95 rows.
+const STATISTIC: &str = "statistic";
+
 /// Most lines on one chart of `vtb run`: one per colour of the palette.
 pub const MAX_LINES: usize = 10;
 
@@ -381,9 +384,12 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
         let all_cols: Vec<&(&str, Vec<String>)> = others.iter().collect();
         // Facet by the parameter with the fewest values when one chart would hold too
-        // many lines.
-        let facet = (groups_of(&all_rows, &all_cols).len() > MAX_LINES)
-            .then(|| (0..others.len()).min_by_key(|&k| distinct(&others[k].1).len()))
+        // many lines and another parameter is left to draw the lines; never by the
+        // statistic of random samples, whose mean and p95 lines belong together.
+        let facet = (groups_of(&all_rows, &all_cols).len() > MAX_LINES && others.len() >= 2)
+            .then(|| {
+                (0..others.len()).filter(|&k| others[k].0 != STATISTIC).min_by_key(|&k| distinct(&others[k].1).len())
+            })
             .flatten();
         let line_cols: Vec<&(&str, Vec<String>)> =
             others.iter().enumerate().filter(|(j, _)| Some(*j) != facet).map(|(_, o)| o).collect();
@@ -398,10 +404,23 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         };
         // Each facet's lines in parts of at most MAX_LINES, near-equal.
         let mut parts: Vec<(Option<&String>, usize, usize, Vec<usize>)> = vec![];
+        // A mean line and its p95 line stay in one part: the lines are ordered so that
+        // they are neighbours, and the parts hold an even number of lines.
+        let statistic_at = line_cols.iter().position(|(n, _)| *n == STATISTIC);
         for (v, rows) in &facets {
-            let lines = groups_of(rows, &line_cols);
+            let mut lines = groups_of(rows, &line_cols);
+            if let Some(k) = statistic_at {
+                lines.sort_by_key(|l| {
+                    let mut rest = l.clone();
+                    let stat = rest.remove(k);
+                    (rest, stat)
+                });
+            }
             let n_parts = lines.len().div_ceil(MAX_LINES).max(1);
-            let per = lines.len().div_ceil(n_parts).max(1);
+            let mut per = lines.len().div_ceil(n_parts).max(1);
+            if statistic_at.is_some() && per % 2 == 1 && per < lines.len() {
+                per += 1;
+            }
             for (p, chunk) in lines.chunks(per).enumerate() {
                 let mine: Vec<usize> = rows.iter().copied().filter(|&r| chunk.contains(&key(r, &line_cols))).collect();
                 parts.push((*v, p, n_parts, mine));
@@ -436,6 +455,13 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 }
                 if !context.is_empty() {
                     chart.subtitle = format!("{}; {}", context.join("; "), chart.subtitle);
+                }
+                // Facet values that differ only in replaced characters (`a-b`, `a_b`)
+                // would write one file: the later one gets a number.
+                let taken = |st: &str| out.charts.iter().any(|(t, _)| t == st);
+                if taken(&stem) {
+                    let base = stem.clone();
+                    stem = (2..).map(|k| format!("{base}_{k}")).find(|st| !taken(st)).unwrap_or(base);
                 }
                 out.charts.push((stem, chart));
             }
@@ -550,5 +576,31 @@ mod facet_tests {
         assert!(stems(&charts, "x").is_empty());
         let why = charts.skipped.iter().find(|s| s.contains("`x`")).expect("the skip is said");
         assert!(why.contains("300 combinations") && why.contains("vtb plot"), "{why}");
+    }
+
+    #[test]
+    fn a_mean_line_and_its_p95_line_stay_on_one_chart() {
+        // spectrum (2) x statistic (2) x other (6), against x: 24 lines, faceted by
+        // spectrum (never by statistic), each facet's 12 lines in two parts of 6 that hold
+        // whole mean/p95 pairs, so that every mean line gets its band.
+        let (mut table, mut params) = grid(&[("spectrum", 2), ("statistic", 2), ("other", 6), ("x", 3)]);
+        let stat: Vec<Option<String>> = match table.column("statistic") {
+            Some(ColumnData::Number(v)) => {
+                v.iter().map(|s| Some(if *s == Some(1.0) { "mean" } else { "p95" }.to_string())).collect()
+            }
+            _ => unreachable!(),
+        };
+        table.columns[1].1 = ColumnData::Text(stat);
+        params.retain(|p| !p.is_empty());
+        let mut charts = study_charts(&table, &params, &[]);
+        let against_x: Vec<&mut (String, Chart)> =
+            charts.charts.iter_mut().filter(|(s, _)| s.starts_with("bridge_acc_ms2_vs_x")).collect();
+        assert_eq!(against_x.len(), 4);
+        for (stem, chart) in against_x {
+            assert!(stem.contains("_spectrum_"), "{stem}");
+            shade_mean_to_p95(chart);
+            assert_eq!(chart.series.len(), 6, "{stem}");
+            assert_eq!(chart.bands.len(), 3, "{stem}: every mean line has its p95 twin");
+        }
     }
 }

@@ -6,6 +6,9 @@ use crate::response::columns::PEAK_COLUMNS;
 /// The unit of a column, read from its name's suffix (DESIGN.md section 3: the unit is in
 /// the name); `1` for a ratio or a count, empty for words.
 pub fn unit_of(column: &str) -> &'static str {
+    if let Some((base, _)) = statistic_of(column) {
+        return unit_of(base);
+    }
     // Longest first, so that `_n_per_m2` is not read as `_m2`.
     const SUFFIXES: [(&str, &str); 23] = [
         ("_kg_per_m", "kg/m"),
@@ -44,6 +47,12 @@ pub fn describe(column: &str) -> String {
     if let Some(c) = PEAK_COLUMNS.iter().find(|c| c.name == column) {
         return c.label.to_string();
     }
+    if let Some((base, words)) = statistic_of(column) {
+        return format!("{words} over the random-track samples: {}", lowercase_first(&describe(base)));
+    }
+    if let Some(text) = point_or_vehicle(column) {
+        return text;
+    }
     if let Some(base) = column.strip_suffix("_t_s")
         && let Some(c) = PEAK_COLUMNS.iter().find(|c| c.name == base)
     {
@@ -67,6 +76,7 @@ pub fn describe(column: &str) -> String {
         "void_length_m" => "Void length (m)",
         "void_start_m" => "Void start along the track (m)",
         "sample" => "Random track sample",
+        "n" => "Samples in the row",
         "hslm_train" => "HSLM train",
         _ => "",
     };
@@ -77,6 +87,53 @@ pub fn describe(column: &str) -> String {
         "" | "1" => format!("Study parameter {column}"),
         unit => format!("Study parameter {column} ({unit})"),
     }
+}
+
+/// The peak column and the statistic's words of a statistics column
+/// (`car_body_acc_ms2_p95` -> `car_body_acc_ms2`, "95th percentile").
+fn statistic_of(column: &str) -> Option<(&str, &'static str)> {
+    const STATISTICS: [(&str, &str); 7] = [
+        ("_p95_upper95", "One-sided 95 % upper confidence bound of the 95th percentile"),
+        ("_mean", "Mean"),
+        ("_std", "Standard deviation"),
+        ("_min", "Smallest value"),
+        ("_max", "Largest value"),
+        ("_p50", "Median"),
+        ("_p95", "95th percentile"),
+    ];
+    STATISTICS.iter().find_map(|(suffix, words)| {
+        let base = column.strip_suffix(suffix)?;
+        PEAK_COLUMNS.iter().any(|c| c.name == base).then_some((base, *words))
+    })
+}
+
+/// The words of a peak column of an extra bridge point (`bridge_p1_disp_mm`) or of one
+/// vehicle of a train (`vehicle2_car_body_acc_ms2`).
+fn point_or_vehicle(column: &str) -> Option<String> {
+    let digits_then = |rest: &str| -> Option<(usize, String)> {
+        let end = rest.find(|c: char| !c.is_ascii_digit())?;
+        Some((rest[..end].parse().ok()?, rest[end..].trim_start_matches('_').to_string()))
+    };
+    if let Some(rest) = column.strip_prefix("bridge_p") {
+        let (k, tail) = digits_then(rest)?;
+        let what = match tail.as_str() {
+            "disp_mm" => "displacement (mm)",
+            "acc_ms2" => "acceleration (m/s²)",
+            "acc_en_ms2" => "acceleration in the EN 1990 A2 band (m/s²)",
+            _ => return None,
+        };
+        return Some(format!("Bridge {what} at observation point {k}"));
+    }
+    let rest = column.strip_prefix("vehicle")?;
+    let (k, tail) = digits_then(rest)?;
+    let what = match tail.as_str() {
+        "car_body_disp_mm" => "car body displacement (mm)",
+        "car_body_acc_ms2" => "car body acceleration (m/s²)",
+        "contact_max_kn" => "largest contact force of its wheels (kN)",
+        "contact_min_kn" => "smallest contact force of its wheels (kN)",
+        _ => return None,
+    };
+    Some(format!("Vehicle {k} of the train: {what}"))
 }
 
 /// A column as a chart's axis title, with its unit: a peak column's short label
@@ -124,5 +181,19 @@ mod tests {
         assert_eq!(unit_of("layout.spans.0.second_moment_m4"), "m⁴");
         assert_eq!(describe("vehicle.car_body_mass_kg"), "Study parameter vehicle.car_body_mass_kg (kg)");
         assert_eq!(describe("layout.spans.0.damping_ratio"), "Study parameter layout.spans.0.damping_ratio");
+        assert_eq!(unit_of("car_body_acc_ms2_p95"), "m/s²");
+        assert!(
+            describe("car_body_acc_ms2_p95").starts_with("95th percentile over the random-track samples: car body")
+        );
+        assert!(describe("bridge_disp_mm_p95_upper95").starts_with("One-sided 95 % upper confidence bound"));
+        assert_eq!(
+            describe("bridge_p1_acc_en_ms2"),
+            "Bridge acceleration in the EN 1990 A2 band (m/s²) at observation point 1"
+        );
+        assert_eq!(unit_of("bridge_p1_acc_en_ms2"), "m/s²");
+        assert_eq!(
+            describe("vehicle2_contact_max_kn"),
+            "Vehicle 2 of the train: largest contact force of its wheels (kN)"
+        );
     }
 }

@@ -36,14 +36,19 @@ pub fn plain(value: f64, digits: usize) -> String {
     }
 }
 
-/// The decimals that resolve a time step of `time_step_s`: those of its decade (5 ms ->
-/// 3, 0.2 ms -> 4), so that step times are kept exactly and float noise
-/// (`1.4000000000000001`) goes.
+/// The decimals that resolve a time step of `time_step_s` exactly: those it is written
+/// with (5 ms -> 3, 1.5625 ms -> 7), at least those of its decade, at most 12. A step
+/// time `k dt` then keeps its value and loses its float noise (`1.4000000000000001` ->
+/// `1.4`); a time between steps (an interpolated contact loss) keeps a resolution finer
+/// than the step.
 pub fn time_decimals(time_step_s: f64) -> i32 {
     if !(time_step_s.is_finite() && time_step_s > 0.0) {
         return 9;
     }
-    (-time_step_s.log10().floor() as i32).clamp(0, 12)
+    let decade = -time_step_s.log10().floor() as i32;
+    let written = format!("{time_step_s}");
+    let own = if written.contains('e') { 12 } else { written.split_once('.').map_or(0, |(_, d)| d.len()) as i32 };
+    own.max(decade).clamp(0, 12)
 }
 
 /// `t_s` rounded to the decimals of [`time_decimals`] (NaN stays NaN).
@@ -86,6 +91,14 @@ mod tests {
         assert_eq!(time_decimals(0.005), 3);
         assert_eq!(time_decimals(0.001), 3);
         assert_eq!(time_decimals(2e-4), 4);
+        // A step from `max_advance_per_step` (1/32 m at 20 m/s): 1.5625 ms, seven decimals,
+        // and step 1534 keeps its time exactly.
+        assert_eq!(time_decimals(0.03125 / 20.0), 7);
+        assert_eq!(round_time_s(1534.0 * (0.03125 / 20.0), 0.03125 / 20.0), 2.396875);
+        // 2.5 ms: step 3 stays 7.5 ms, not 8 ms.
+        assert_eq!(round_time_s(3.0 * 0.0025, 0.0025), 0.0075);
+        // A step with no short decimal form: twelve decimals, noise still gone.
+        assert_eq!(time_decimals(0.1 / 3.0), 12);
         assert!(round_time_s(f64::NAN, 0.005).is_nan());
     }
 }

@@ -63,8 +63,10 @@ impl TableMetadata {
         let columns: serde_json::Map<String, serde_json::Value> = table
             .columns
             .iter()
-            .map(|(name, _)| {
-                (name.clone(), serde_json::json!({ "unit": unit_of(name), "description": describe(name) }))
+            .map(|(name, data)| {
+                // Words have no unit, whatever their name.
+                let unit = if matches!(data, ColumnData::Text(_)) { "" } else { unit_of(name) };
+                (name.clone(), serde_json::json!({ "unit": unit, "description": describe(name) }))
             })
             .collect();
         vec![

@@ -141,6 +141,9 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
         return (0.0, 1.0);
     }
     let span = hi - lo;
+    if !span.is_finite() {
+        return (lo, hi);
+    }
     if span <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
         let d = if hi == 0.0 { 1.0 } else { 0.1 * hi.abs() };
         return (lo - d, hi + d);
@@ -292,9 +295,12 @@ const LEGEND_SAMPLE_PX: i32 = 28;
 const LEGEND_GAP_PX: i32 = 22;
 const LEGEND_ROW_PX: i32 = 22;
 
+/// Rows the legend may take; beyond, the last series are summed up in one entry.
+const MAX_LEGEND_ROWS: i32 = 6;
+
 fn legend_entries(chart: &Chart) -> Vec<LegendEntry> {
     let max_text = WIDTH_PX as i32 - 2 * EDGE_PX - LEGEND_SAMPLE_PX - 8;
-    let mut entries: Vec<LegendEntry> = chart
+    let series: Vec<LegendEntry> = chart
         .series
         .iter()
         .enumerate()
@@ -305,29 +311,61 @@ fn legend_entries(chart: &Chart) -> Vec<LegendEntry> {
         })
         .collect();
     // A level's value first: a long clause is cut at the end, never the value.
-    entries.extend(chart.levels.iter().map(|l| LegendEntry {
-        // "max = 3.5 (EN 1990 A2 ...)": the value before the clause.
-        text: fit_text(
-            &drawable(&match l.label.split_once(" (") {
-                Some((head, rest)) => format!("{head} = {} ({rest}", short(l.y)),
-                None => format!("{} = {}", l.label, short(l.y)),
-            }),
-            LEGEND_PX,
-            max_text,
-        ),
-        colour: LEVEL_COLOUR,
-        dashed: true,
-    }));
+    let levels: Vec<LegendEntry> = chart
+        .levels
+        .iter()
+        .map(|l| LegendEntry {
+            text: fit_text(
+                &drawable(&match l.label.split_once(" (") {
+                    Some((head, rest)) => format!("{head} = {} ({rest}", short(l.y)),
+                    None => format!("{} = {}", l.label, short(l.y)),
+                }),
+                LEGEND_PX,
+                max_text,
+            ),
+            colour: LEVEL_COLOUR,
+            dashed: true,
+        })
+        .collect();
+    let n = series.len();
+    let with = |kept: usize, series: Vec<LegendEntry>| -> Vec<LegendEntry> {
+        let mut entries: Vec<LegendEntry> = series.into_iter().take(kept).collect();
+        if kept < n {
+            entries.push(LegendEntry {
+                text: format!("… and {} more lines", n - kept),
+                colour: RGBColor(150, 150, 150),
+                dashed: false,
+            });
+        }
+        entries
+    };
+    let rows = |entries: &[LegendEntry], levels: &[LegendEntry]| {
+        let all: Vec<&LegendEntry> = entries.iter().chain(levels).collect();
+        legend_rows_of(&all)
+    };
+    // The bounds always keep their entries; as many series as the rows leave room for.
+    let mut kept = n;
+    while kept > 0 && rows(&with(kept, series.iter().map(LegendEntry::copy).collect()), &levels) > MAX_LEGEND_ROWS {
+        kept -= 1;
+    }
+    let mut entries = with(kept, series);
+    entries.extend(levels);
     entries
 }
 
+impl LegendEntry {
+    fn copy(&self) -> Self {
+        Self { text: self.text.clone(), colour: self.colour, dashed: self.dashed }
+    }
+}
+
 /// The legend's entries packed into rows across the canvas: each entry's top-left corner.
-fn legend_layout(entries: &[LegendEntry], top: i32) -> Vec<(i32, i32)> {
+fn legend_layout<E: std::borrow::Borrow<LegendEntry>>(entries: &[E], top: i32) -> Vec<(i32, i32)> {
     let right = WIDTH_PX as i32 - EDGE_PX;
     let (mut x, mut y) = (EDGE_PX + 4, top);
     let mut at = vec![];
     for e in entries {
-        let w = LEGEND_SAMPLE_PX + 8 + text_size_px(&e.text, LEGEND_PX).0;
+        let w = LEGEND_SAMPLE_PX + 8 + text_size_px(&e.borrow().text, LEGEND_PX).0;
         if x > EDGE_PX + 4 && x + w > right {
             x = EDGE_PX + 4;
             y += LEGEND_ROW_PX;
@@ -339,7 +377,7 @@ fn legend_layout(entries: &[LegendEntry], top: i32) -> Vec<(i32, i32)> {
 }
 
 /// Rows the legend takes.
-fn legend_rows(entries: &[LegendEntry]) -> i32 {
+fn legend_rows_of<E: std::borrow::Borrow<LegendEntry>>(entries: &[E]) -> i32 {
     let at = legend_layout(entries, 0);
     at.last().map_or(0, |(_, y)| y / LEGEND_ROW_PX + 1)
 }
@@ -368,9 +406,10 @@ fn draw<DB: DrawingBackend>(
         y_hi = y_hi.max(l.y);
     }
     let (x_range, mut y_range) = (padded(x_lo, x_hi), padded(y_lo, y_hi));
-    if chart.peak != PeakMark::None {
+    let head_room = 0.12 * (y_range.1 - y_range.0);
+    if chart.peak != PeakMark::None && (y_range.1 + head_room).is_finite() {
         // Head room for the peak labels above the highest line.
-        y_range.1 += 0.12 * (y_range.1 - y_range.0);
+        y_range.1 += head_room;
     }
 
     // Title and subtitle, centred.
@@ -398,7 +437,7 @@ fn draw<DB: DrawingBackend>(
 
     // The legend under the plot, as many rows as it needs.
     let entries = legend_entries(chart);
-    let legend_h = if entries.is_empty() { 0 } else { legend_rows(&entries) * LEGEND_ROW_PX + 6 };
+    let legend_h = if entries.is_empty() { 0 } else { legend_rows_of(&entries) * LEGEND_ROW_PX + 6 };
     let legend_top = HEIGHT_PX as i32 - EDGE_PX - legend_h + 4;
     let plot_area = root.clone().shrink((0, top), (WIDTH_PX, (legend_top - 4 - top).max(100) as u32));
     let mut ctx = ChartBuilder::on(&plot_area)

@@ -9,7 +9,7 @@ use super::warnings::WarningNote;
 use crate::study::Bound;
 use serde::Serialize;
 
-/// Version of the `--json` document's layout (README, "Machine-readable verdicts").
+/// Version of the `--json` document's layout (README, "Verdicts for CI").
 pub const JSON_SCHEMA: &str = "vtb-verdict/1";
 
 /// What the run or check says, in one word; the exit code follows from it.
@@ -81,6 +81,12 @@ impl BoundResult {
             (None, Some(hi)) => format!("{column} <= {hi}"),
             (None, None) => format!("{column} (no limit)"),
         }
+    }
+
+    /// The bound's name as a JUnit test: its position and expression (two bounds may read
+    /// alike: another clause, a statistic).
+    pub fn test_name(&self) -> String {
+        format!("bound {}: {}", self.index + 1, self.expression())
     }
 
     /// One console line: the bound, its count, its worst case and value.
@@ -233,6 +239,22 @@ impl Verdict {
         }
     }
 
+    /// Adds a warning met after the verdict was made (the outcome follows it under
+    /// `--deny-warnings`).
+    pub fn add_warning(&mut self, w: &WarningNote) {
+        self.warnings.push(WarningRecord {
+            kind: w.kind.clone(),
+            text: w.text.clone(),
+            cases: w.cases,
+            first_case: w.first_case.clone(),
+            every_case: w.every_case,
+        });
+        if self.deny_warnings && self.outcome == Outcome::Pass {
+            self.outcome = Outcome::WarningsDenied;
+            self.exit_code = self.outcome.exit_code();
+        }
+    }
+
     /// The one-line verdict the console ends with.
     pub fn verdict_line(&self) -> String {
         let exceeded = self.bounds.iter().filter(|b| !b.passed).count();
@@ -262,15 +284,17 @@ impl Verdict {
         let mut cases: Vec<String> = vec![];
         let class = format!("vtb.{}", self.study);
         for b in &self.bounds {
-            let name = format!("bound {}", b.expression());
+            let name = b.test_name();
             if b.passed {
                 cases.push(test_case(&class, &name, None));
+            } else if b.violations == 0 {
+                cases.push(test_case(&class, &name, Some(("skipped", "no row to check", ""))));
             }
         }
         for v in &self.violations {
             let b = &self.bounds[v.bound];
             let case = v.case.as_deref().unwrap_or("(no rows)");
-            let name = format!("bound {} / case {case}", b.expression());
+            let name = format!("{} / case {case}", b.test_name());
             let what = match (v.kind, v.value) {
                 ("missing", _) => format!("{} cannot be checked: {}", v.column, v.why.as_deref().unwrap_or("")),
                 (_, Some(x)) => format!("{} = {x} is {} {}", v.column, v.kind, v.limit.unwrap_or(f64::NAN)),
@@ -297,6 +321,7 @@ impl Verdict {
             }
         }
         let failures = self.violations.len() + if self.deny_warnings { self.warnings.len() } else { 0 };
+        let skipped = self.bounds.iter().filter(|b| !b.passed && b.violations == 0).count();
         let out: Vec<String> =
             self.warnings.iter().map(|w| format!("warning: {} ({} cases)", w.text, w.cases)).collect();
         let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -306,7 +331,7 @@ impl Verdict {
             errors = self.failed_cases.len()
         ));
         s.push_str(&format!(
-            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"{}\" skipped=\"0\" time=\"{time_s:.3}\">\n",
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"{}\" skipped=\"{skipped}\" time=\"{time_s:.3}\">\n",
             xml_escape(&class),
             cases.len(),
             self.failed_cases.len()
@@ -327,6 +352,31 @@ pub fn error_json(message: &str, exit_code: u8) -> String {
     let doc = serde_json::json!({
         "schema": JSON_SCHEMA,
         "outcome": "error",
+        "exit_code": exit_code,
+        "error": message,
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
+
+/// A JUnit report for a command that could not make a verdict (shards that cannot be
+/// merged): one test case with the error, so that a CI reporter shows it.
+pub fn error_junit(study: &str, message: &str) -> String {
+    let class = format!("vtb.{study}");
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"vtb\" tests=\"1\" failures=\"0\" \
+         errors=\"1\" time=\"0\">\n  <testsuite name=\"{}\" tests=\"1\" failures=\"0\" errors=\"1\" skipped=\"0\" \
+         time=\"0\">\n{}  </testsuite>\n</testsuites>\n",
+        xml_escape(&class),
+        test_case(&class, "verdict", Some(("error", "no verdict", message)))
+    )
+}
+
+/// The `--json` document of a run stopped by Ctrl-C or SIGTERM: `outcome =
+/// "interrupted"`, the exit code (130) and what was kept.
+pub fn interrupted_json(message: &str, exit_code: u8) -> String {
+    let doc = serde_json::json!({
+        "schema": JSON_SCHEMA,
+        "outcome": "interrupted",
         "exit_code": exit_code,
         "error": message,
     });
@@ -381,7 +431,8 @@ fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: 
         worst_case,
         worst_value,
         worst_missing,
-        passed: mine.is_empty(),
+        // A bound with no row to check has not been passed (every case failed: exit 1).
+        passed: mine.is_empty() && checked > 0,
     }
 }
 
@@ -390,6 +441,9 @@ fn test_case(class: &str, name: &str, problem: Option<(&str, &str, &str)>) -> St
     let head = format!("    <testcase classname=\"{}\" name=\"{}\" time=\"0\"", xml_escape(class), xml_escape(name));
     match problem {
         None => format!("{head}/>\n"),
+        Some(("skipped", message, _)) => {
+            format!("{head}>\n      <skipped message=\"{}\"/>\n    </testcase>\n", xml_escape(message))
+        }
         Some((element, message, body)) => format!(
             "{head}>\n      <{element} message=\"{}\" type=\"{}\">{}</{element}>\n    </testcase>\n",
             xml_escape(message),
@@ -411,7 +465,7 @@ pub fn xml_escape(text: &str) -> String {
             '"' => s.push_str("&quot;"),
             '\'' => s.push_str("&apos;"),
             '\n' | '\t' | '\r' => s.push(ch),
-            c if (c as u32) < 0x20 => {}
+            c if (c as u32) < 0x20 || c == '\u{FFFE}' || c == '\u{FFFF}' => {}
             c => s.push(c),
         }
     }

@@ -56,9 +56,7 @@ pub fn write_results(
     let table = PeakTable::from_outcomes(study, cases, outcomes);
     let stats = super::stats::statistics_table(&table, &study.columns);
     let mut violations = check_bounds(&table, study.bounds());
-    if let Some(stats) = &stats {
-        violations.extend(super::bounds::check_statistic_bounds(stats, study.bounds()));
-    }
+    violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let models: Vec<&crate::model::Case> = cases.iter().map(|c| c.case.case()).collect();
     let peak_window = summary::peak_window_words(&models);
     let initial_state = summary::initial_state_words(&models);

@@ -11,4 +11,4 @@ pub mod peaks;
 
 pub use histories::Histories;
 pub use outcome::CaseOutcome;
-pub use peaks::{CasePeaks, ContactLoss, Extremes, PeakRecorder, RecorderPlan};
+pub use peaks::{CasePeaks, ContactLoss, Extremes, PeakRecorder, RIGID_CONTACT_LOSS, RecorderPlan};

@@ -106,6 +106,10 @@ pub struct CasePeaks {
     pub window_end_s: f64,
 }
 
+/// How a row's `message` begins to say that a wheel went into tension under rigid
+/// contact (`vtb check` finds such rows by it).
+pub const RIGID_CONTACT_LOSS: &str = "contact lost";
+
 fn nan() -> f64 {
     f64::NAN
 }
@@ -277,8 +281,8 @@ impl CasePeaks {
             ));
         }
         Some(format!(
-            "contact lost (wheel {} in tension) at t = {:.4} s, x = {:.3} m, {:.4} s in all: the rigid-contact model \
-             does not hold from there on, and the later peaks are outside its validity",
+            "{RIGID_CONTACT_LOSS} (wheel {} in tension) at t = {:.4} s, x = {:.3} m, {:.4} s in all: the rigid-contact \
+             model does not hold from there on, and the later peaks are outside its validity",
             l.wheel, l.t_s, l.x_m, self.contact_loss_s
         ))
     }

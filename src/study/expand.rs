@@ -314,25 +314,35 @@ fn grid_case_name(entry_name: &str, axis_values: &[Assignment]) -> String {
     if !entry_name.is_empty() {
         parts.push(entry_name.to_string());
     }
+    let plain = |t: &str| {
+        !t.is_empty() && t.parse::<f64>().is_err() && !t.contains([' ', '=']) && !t.chars().any(char::is_control)
+    };
     for a in axis_values {
         let part = match &a.value {
-            AxisValue::Text(t) if t.parse::<f64>().is_err() && !t.contains(' ') && !t.contains('=') => t.clone(),
+            AxisValue::Text(t) if plain(t) => t.clone(),
             v => format!("{}={v}", a.key),
         };
-        parts.push(part.replace(super::NAME_FORBIDDEN, "_"));
+        // Names become file names and `--case A,B` picks: no separator, no control character.
+        let part: String =
+            part.chars().map(|c| if super::NAME_FORBIDDEN.contains(&c) || c.is_control() { '_' } else { c }).collect();
+        parts.push(part);
     }
-    if parts.is_empty() { "base".to_string() } else { parts.join(" ") }
+    let name = parts.join(" ");
+    if name.trim().is_empty() { "base".to_string() } else { name.trim().to_string() }
 }
 
 /// Names made from values can meet (a value written two ways, a character replaced):
-/// then every case's name gets its index in front, `case12 ...`.
+/// then the cases whose name another case has too get their index after it,
+/// `dip speed_ms=20 #12`; the others, and every explicit `[[case]]` name, are kept.
 fn make_names_unique(cases: &mut [StudyCase]) {
-    let mut seen = HashSet::new();
-    if cases.iter().all(|c| seen.insert(c.name.clone())) {
-        return;
+    let mut count: HashMap<String, usize> = HashMap::new();
+    for c in cases.iter() {
+        *count.entry(c.name.clone()).or_default() += 1;
     }
     for c in cases.iter_mut() {
-        c.name = format!("case{} {}", c.index, c.name);
+        if count[&c.name] > 1 {
+            c.name = format!("{} #{}", c.name, c.index);
+        }
     }
 }
 
