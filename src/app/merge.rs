@@ -159,7 +159,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
 
     let folder = StudyFolder::new(out);
     create_out_dir(folder.root())?;
-    let _lock = lock_folder(folder.root())?;
+    let (_lock, lock_warning) = lock_folder(folder.root())?;
     let facts = TableFacts {
         study_file: study_file.clone(),
         started_unix_s: parts.iter().map(|p| p.manifest.started_unix_s).min().unwrap_or(0),
@@ -185,6 +185,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
-    let verdict = write_results(&folder, &study, &study.cases, &outcomes, &facts, args, vec![])?;
+    let verdict =
+        write_results(&folder, &study, &study.cases, &outcomes, &facts, args, lock_warning.into_iter().collect())?;
     report_verdict(verdict, args, facts.wall_s)
 }

@@ -96,7 +96,7 @@ fn write_results(
     warnings.extend(extra_warnings);
     if !args.quiet {
         // The cases' own warnings were printed when the study was read.
-        for w in warnings.iter().filter(|w| w.kind == "contact_loss" || w.kind == "journal") {
+        for w in warnings.iter().filter(|w| matches!(w.kind.as_str(), "contact_loss" | "journal" | "lock")) {
             eprintln!("warning: {}", w.line());
         }
     }
@@ -166,11 +166,12 @@ fn create_out_dir(dir: &Path) -> Result<()> {
 }
 
 /// Holds an exclusive lock on `dir` (flock on the folder itself, released when the
-/// process ends however it ends), so two runs never write into one output folder.
-fn lock_folder(dir: &Path) -> Result<std::fs::File> {
+/// process ends however it ends), so two runs never write into one output folder; the
+/// warning when the filesystem cannot lock.
+fn lock_folder(dir: &Path) -> Result<(std::fs::File, Option<WarningNote>)> {
     let handle = std::fs::File::open(dir).with_context(|| format!("cannot open {}", dir.display()))?;
     match handle.try_lock() {
-        Ok(()) => Ok(handle),
+        Ok(()) => Ok((handle, None)),
         Err(std::fs::TryLockError::WouldBlock) => Err(UsageError(StudyError::Problems {
             path: dir.to_path_buf(),
             problems: vec![Problem {
@@ -181,9 +182,16 @@ fn lock_folder(dir: &Path) -> Result<std::fs::File> {
             }],
         })
         .into()),
-        Err(std::fs::TryLockError::Error(e)) => {
-            eprintln!("warning: cannot lock {} ({e}); make sure no other run writes there", dir.display());
-            Ok(handle)
-        }
+        // A filesystem without locks: the run goes on, and the verdict carries the warning.
+        Err(std::fs::TryLockError::Error(e)) => Ok((
+            handle,
+            Some(WarningNote {
+                kind: "lock".into(),
+                text: format!("cannot lock {} ({e}); make sure no other run writes there", dir.display()),
+                cases: 0,
+                first_case: String::new(),
+                every_case: false,
+            }),
+        )),
     }
 }

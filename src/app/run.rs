@@ -93,7 +93,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let default_folder = StudyFolder::default_for(&study.name, shard);
     let folder = args.out.map_or_else(|| default_folder.clone(), StudyFolder::new);
     create_out_dir(folder.root())?;
-    let _lock = lock_folder(folder.root())?;
+    let (_lock, lock_warning) = lock_folder(folder.root())?;
     // The folder never shows an older run's table as if it were this run's, nor the
     // temporary files of a run killed while writing.
     for name in FINISHED_FILES {
@@ -167,7 +167,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         &outcomes,
         &facts,
         &args.verdict,
-        journal_warning.into_iter().collect(),
+        journal_warning.into_iter().chain(lock_warning).collect(),
     )?;
     // The table is written: the progress records have served. One that cannot be removed
     // is a warning (a later --resume would reuse its cases), not a failed run.

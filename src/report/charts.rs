@@ -357,6 +357,13 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         values.sort_by(f64::total_cmp);
         values.dedup();
         if values.len() < 3 {
+            // Two values make no curve; they are told apart as lines of the other charts.
+            if values.len() == 2 {
+                out.skipped.push(format!(
+                    "no charts against `{x}`: it has two values, drawn as two lines in the charts against the other \
+                     parameters (a chart against a parameter needs three or more)"
+                ));
+            }
             continue;
         }
         // The other parameters that vary, with their values per row.
@@ -556,6 +563,15 @@ mod facet_tests {
             assert!(chart.subtitle.starts_with("b = "), "{stem}: {}", chart.subtitle);
         }
         assert!(charts.skipped.is_empty(), "{:?}", charts.skipped);
+        // An axis of two values is drawn as lines, and the summary says so.
+        let (two_table, two_params) = grid(&[("a", 2), ("s", 5)]);
+        let two = study_charts(&two_table, &two_params, &[]);
+        assert_eq!(stems(&two, "s"), ["bridge_acc_ms2_vs_s"]);
+        assert!(
+            two.skipped.iter().any(|s| s.starts_with("no charts against `a`: it has two values")),
+            "{:?}",
+            two.skipped
+        );
         // Every row is in exactly one part of the charts against `a`.
         let points: usize = charts
             .charts
