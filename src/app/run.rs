@@ -7,6 +7,7 @@ use crate::response::CaseOutcome;
 use crate::run::{journal, runner};
 use crate::study::{Study, StudyCase};
 use anyhow::{Context, Result, bail};
+use std::borrow::Cow;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -69,9 +70,11 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let n_threads = thread_count(args.threads)?;
     let study = load(path, args.verdict.quiet)?;
     let shard = shard_of(args.shard, args.verdict.quiet)?;
-    let cases = match shard {
-        Some((i, n)) => crate::run::shard::shard_cases(&study, i, n),
-        None => study.cases.clone(),
+    // The study's own cases, borrowed (a copy would hold every model twice at the
+    // 100,000-case limit); a shard's are its own.
+    let cases: Cow<[StudyCase]> = match shard {
+        Some((i, n)) => Cow::Owned(crate::run::shard::shard_cases(&study, i, n)),
+        None => Cow::Borrowed(&study.cases),
     };
     if let Some((i, n)) = shard
         && cases.is_empty()
@@ -100,8 +103,12 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         let file = folder.root().join(name);
         discard(&file).with_context(|| format!("cannot replace {}", file.display()))?;
     }
-    let (done, todo) =
-        if args.resume { resumed(&folder, &cases, args.verdict.quiet)? } else { (vec![], cases.clone()) };
+    let (done, todo): (Vec<CaseOutcome>, Cow<[StudyCase]>) = if args.resume {
+        let (done, todo) = resumed(&folder, &cases, args.verdict.quiet)?;
+        (done, Cow::Owned(todo))
+    } else {
+        (vec![], Cow::Borrowed(&cases[..]))
+    };
 
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
