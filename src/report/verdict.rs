@@ -145,16 +145,6 @@ impl From<&Violation> for ViolationRecord {
     }
 }
 
-/// A warning as the JSON document gives it.
-#[derive(Debug, Clone, Serialize)]
-pub struct WarningRecord {
-    pub kind: String,
-    pub text: String,
-    pub cases: usize,
-    pub first_case: String,
-    pub every_case: bool,
-}
-
 /// The verdict of one table.
 #[derive(Debug, Clone, Serialize)]
 pub struct Verdict {
@@ -167,7 +157,7 @@ pub struct Verdict {
     pub bounds: Vec<BoundResult>,
     pub violations: Vec<ViolationRecord>,
     pub failed_cases: Vec<FailedCase>,
-    pub warnings: Vec<WarningRecord>,
+    pub warnings: Vec<WarningNote>,
     pub deny_warnings: bool,
     /// The files read or written (name -> path).
     pub outputs: std::collections::BTreeMap<String, String>,
@@ -224,16 +214,7 @@ impl Verdict {
             bounds,
             violations: violations.iter().map(ViolationRecord::from).collect(),
             failed_cases,
-            warnings: warnings
-                .iter()
-                .map(|w| WarningRecord {
-                    kind: w.kind.clone(),
-                    text: w.text.clone(),
-                    cases: w.cases,
-                    first_case: w.first_case.clone(),
-                    every_case: w.every_case,
-                })
-                .collect(),
+            warnings: warnings.to_vec(),
             deny_warnings,
             outputs: Default::default(),
         }
@@ -242,13 +223,7 @@ impl Verdict {
     /// Adds a warning met after the verdict was made (the outcome follows it under
     /// `--deny-warnings`).
     pub fn add_warning(&mut self, w: &WarningNote) {
-        self.warnings.push(WarningRecord {
-            kind: w.kind.clone(),
-            text: w.text.clone(),
-            cases: w.cases,
-            first_case: w.first_case.clone(),
-            every_case: w.every_case,
-        });
+        self.warnings.push(w.clone());
         if self.deny_warnings && self.outcome == Outcome::Pass {
             self.outcome = Outcome::WarningsDenied;
             self.exit_code = self.outcome.exit_code();

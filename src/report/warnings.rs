@@ -7,8 +7,8 @@
 use crate::study::StudyCase;
 use std::collections::HashSet;
 
-/// One kind of warning over the cases of a study.
-#[derive(Debug, Clone, PartialEq)]
+/// One kind of warning over the cases of a study (as `--json` gives it, too).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct WarningNote {
     /// A stable name of the kind (e.g. `coarse_for_frequency`).
     pub kind: String,
