@@ -365,7 +365,7 @@ pub fn png_placed(chart: &Chart) -> anyhow::Result<(Vec<u8>, Placed)> {
     // Charts are flat colour: the best compression with adaptive filters makes them a
     // quarter of the default's size, for a few milliseconds.
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    PngEncoder::new_with_quality(&mut bytes, CompressionType::Best, FilterType::Adaptive)
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Default, FilterType::Adaptive)
         .write_image(&rgb, WIDTH_PX, HEIGHT_PX, image::ColorType::Rgb8)
         .map_err(|e| anyhow::anyhow!("cannot encode `{}` as PNG: {e}", chart.title))?;
     Ok((bytes, placed))

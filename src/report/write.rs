@@ -111,7 +111,7 @@ pub fn write_results(
         }
     }
     if facts.charts {
-        summary_text.push_str(&write_charts(folder, study, &table)?);
+        summary_text.push_str(&write_charts(folder, study, &table, facts.threads)?);
     }
     write_text(&folder.summary(), &summary_text)?;
     let failed = table.failed_rows();
@@ -146,7 +146,7 @@ pub fn write_results(
 /// Draws the charts against the swept parameters into `plots/`; the summary's section
 /// that links them.
 #[cfg(feature = "plots")]
-fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable) -> Result<String> {
+fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable, threads: usize) -> Result<String> {
     use anyhow::Context;
     // A study of random-track samples charts the mean and the p95 over the samples, the
     // band between them shaded, not one line per sample.
@@ -165,8 +165,17 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable) -> Resul
         let dir = folder.plots_dir();
         std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
         text.push_str("\n## Charts\n\nPeaks against each swept parameter (PNG beside each SVG):\n\n");
+        // Each chart is drawn and encoded on its own (a few hundred charts take seconds
+        // on one core), on as many threads as the run had.
+        use rayon::prelude::*;
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        pool.install(|| {
+            drawn
+                .charts
+                .par_iter()
+                .try_for_each(|(stem, chart)| super::render::write_chart(&dir.join(stem), chart).map(|_| ()))
+        })?;
         for (stem, chart) in &drawn.charts {
-            super::render::write_chart(&dir.join(stem), chart)?;
             text.push_str(&format!("![{}](plots/{stem}.svg)\n", chart.title));
         }
     }
@@ -181,6 +190,6 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable) -> Resul
 
 /// Without the plots feature there are no charts to link.
 #[cfg(not(feature = "plots"))]
-fn write_charts(_: &StudyFolder, _: &Study, _: &PeakTable) -> Result<String> {
+fn write_charts(_: &StudyFolder, _: &Study, _: &PeakTable, _: usize) -> Result<String> {
     Ok(String::new())
 }

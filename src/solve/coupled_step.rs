@@ -166,9 +166,9 @@ impl CoupledStep {
     /// solves with them. The same bits as the product case by case.
     pub fn load_track_rhs_products(&mut self, product: &PairProduct, ha: &[f64], hv: &[f64]) {
         let l = self.block_layout;
-        for row in self.block.chunks_exact_mut(l.width()) {
-            row[..l.cases].fill(0.0);
-        }
+        // One fill of the whole block (a fill per row is a call per row), influence
+        // columns included: `sweep_loaded` needs them zero.
+        self.block.fill(0.0);
         product.mul_add_many(ha, hv, l.cases, &mut self.block, l.width());
     }
 
@@ -262,34 +262,48 @@ impl CoupledStep {
     /// pass over the block: per row, the sums `Σ_k Z_k P_k,b` of all cases at once
     /// (vectorised over the cases), each in the order of the one-case sum.
     fn track_responses(&self, tracks: &mut [&mut [f64]]) {
+        macro_rules! dispatch {
+            ($($c:literal)*) => {
+                match tracks.len() {
+                    $($c => self.track_responses_of::<$c>(tracks),)*
+                    m => panic!("a batch has 1 to {MAX_COLUMNS} cases, not {m}"),
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+    }
+
+    /// [`CoupledStep::track_responses`] for `C` cases: the loops over the cases unrolled.
+    fn track_responses_of<const C: usize>(&self, tracks: &mut [&mut [f64]]) {
         const MAX_WHEELS: usize = 64;
         let l = self.block_layout;
-        let cases = tracks.len();
-        if cases == 1 || l.n_wheels > MAX_WHEELS {
+        if l.n_wheels > MAX_WHEELS {
             for (b, q) in tracks.iter_mut().enumerate() {
                 self.track_response(b, &self.known[b].p, q);
             }
             return;
         }
         // The forces by wheel, the cases side by side.
-        let mut p_by_wheel = [[0.0; MAX_COLUMNS]; MAX_WHEELS];
-        for (b, known) in self.known.iter().enumerate() {
+        let mut p_by_wheel = [[0.0; C]; MAX_WHEELS];
+        for (b, known) in self.known.iter().enumerate().take(C) {
             for (k, &pk) in known.p.iter().enumerate() {
                 p_by_wheel[k][b] = pk;
             }
         }
+        let p_by_wheel = &p_by_wheel[..l.n_wheels];
+        let tracks: &mut [&mut [f64]; C] = tracks.try_into().expect("C cases");
         let z0 = l.influence_column(0);
         for (d, row) in self.block.chunks_exact(l.width()).enumerate() {
             let (y, z) = row.split_at(z0);
             // `Iterator::sum` of f64 starts from -0.0, the identity of addition.
-            let mut sum = [-0.0f64; MAX_COLUMNS];
-            for (zk, pk) in z.iter().zip(&p_by_wheel) {
-                for (s, p) in sum[..cases].iter_mut().zip(&pk[..cases]) {
-                    *s += zk * p;
+            let mut sum = [-0.0f64; C];
+            for (zk, pk) in z.iter().zip(p_by_wheel) {
+                for c in 0..C {
+                    sum[c] += zk * pk[c];
                 }
             }
-            for (q, (yb, s)) in tracks.iter_mut().zip(y.iter().zip(&sum)) {
-                q[d] = yb + s;
+            for c in 0..C {
+                tracks[c][d] = y[c] + sum[c];
             }
         }
     }
@@ -300,9 +314,10 @@ impl CoupledStep {
         self.sweep_loaded(factor, inp.wheels);
     }
 
-    /// Copies each case's `track_rhs` into its sweep column.
+    /// Copies each case's `track_rhs` into its sweep column, the other columns zero.
     fn load_track_rhs<'i>(&mut self, inputs: &impl Fn(usize) -> StepInputs<'i>) {
         let l = self.block_layout;
+        self.block.fill(0.0);
         for b in 0..l.cases {
             let f = inputs(b).track_rhs;
             for (row, &fd) in self.block.chunks_exact_mut(l.width()).zip(f) {
@@ -311,14 +326,10 @@ impl CoupledStep {
         }
     }
 
-    /// One sweep for the batch, its right-hand sides in their columns: `A y_b = f_b` for
-    /// every case, `A Z_k = N_kᵀ` for every wheel.
+    /// One sweep for the batch, its right-hand sides in their columns and the influence
+    /// columns zero: `A y_b = f_b` for every case, `A Z_k = N_kᵀ` for every wheel.
     fn sweep_loaded(&mut self, factor: &SkylineLdlt, wheels: &[WheelAtStep]) {
         let l = self.block_layout;
-        let z0 = l.influence_column(0);
-        for row in self.block.chunks_exact_mut(l.width()) {
-            row[z0..].fill(0.0);
-        }
         for (j, w) in wheels.iter().enumerate() {
             for (&d, &nv) in w.dofs.iter().zip(&w.shape.n) {
                 self.block[l.entry(d, l.influence_column(j))] += nv;

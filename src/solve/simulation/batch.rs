@@ -159,14 +159,25 @@ pub(super) fn time_loop_batch(
 /// `out[d * m + b] = part(known[b])[d]` for the `m` cases: row by row, so that the writes
 /// run on and the reads are `m` sequential streams.
 fn interleave(known: &[StepRhs], part: impl Fn(&StepRhs) -> &Vec<f64>, out: &mut [f64]) {
-    let m = known.len();
-    let mut columns: [&[f64]; MAX_COLUMNS] = Default::default();
-    for (c, k) in columns.iter_mut().zip(known) {
-        *c = part(k);
+    macro_rules! dispatch {
+        ($($m:literal)*) => {
+            match known.len() {
+                1 => out.copy_from_slice(part(&known[0])),
+                $($m => interleave_of::<$m>(known, part, out),)*
+                m => panic!("a batch has 1 to {MAX_COLUMNS} cases, not {m}"),
+            }
+        };
     }
-    for (d, row) in out.chunks_exact_mut(m).enumerate() {
-        for (o, column) in row.iter_mut().zip(&columns[..m]) {
-            *o = column[d];
+    dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+}
+
+/// [`interleave`] of `M` cases, the loop over them unrolled.
+fn interleave_of<const M: usize>(known: &[StepRhs], part: impl Fn(&StepRhs) -> &Vec<f64>, out: &mut [f64]) {
+    let columns: [&[f64]; M] = std::array::from_fn(|b| part(&known[b]).as_slice());
+    let n = out.len() / M;
+    for (d, row) in out.chunks_exact_mut(M).enumerate().take(n) {
+        for b in 0..M {
+            row[b] = columns[b][d];
         }
     }
 }
