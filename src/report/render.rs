@@ -362,8 +362,9 @@ pub fn png_placed(chart: &Chart) -> anyhow::Result<(Vec<u8>, Placed)> {
         draw(&root, chart).map_err(|e| anyhow::anyhow!("cannot draw `{}`: {e}", chart.title))?
     };
     let mut bytes = vec![];
-    // Charts are flat colour: the best compression with adaptive filters makes them a
-    // quarter of the default's size, for a few milliseconds.
+    // Charts are flat colour: adaptive filters make them small. The best compression
+    // would save another tenth of the size (42.8 against 47.5 KB a chart) for about
+    // 50 ms of deflate a chart, seconds for a study of a few hundred charts.
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     PngEncoder::new_with_quality(&mut bytes, CompressionType::Default, FilterType::Adaptive)
         .write_image(&rgb, WIDTH_PX, HEIGHT_PX, image::ColorType::Rgb8)
