@@ -108,24 +108,9 @@ impl SkylineLdlt {
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.order();
         assert_eq!(b.len(), n, "right-hand side has {} values, expected {n}", b.len());
-        // Forward, as dot products with four partial sums.
-        for i in 0..n {
-            let (fi, oi) = self.rows[i];
-            let s = dot_four_sums(&self.l[oi..oi + i - fi], &b[fi..i]);
-            b[i] -= s;
-        }
-        for (z, s) in b.iter_mut().zip(&self.inv_d) {
-            *z *= s;
-        }
-        // Backward by rows of L, as scatters: no dependent chain inside a row.
-        for i in (0..n).rev() {
-            let (fi, oi) = self.rows[i];
-            let (head, tail) = b.split_at_mut(i);
-            let xi = tail[0];
-            for (z, &l) in head[fi..].iter_mut().zip(&self.l[oi..oi + i - fi]) {
-                *z -= l * xi;
-            }
-        }
+        // The one-column block sweep: two partial sums a row and the newest term apart
+        // (see `eliminate`) is the fastest single solve measured (docs/benchmarks.md).
+        self.sweep::<1>(b, 0);
     }
 
     /// Solves `A X = B` in place for `m` right-hand sides stored interleaved,
@@ -196,7 +181,9 @@ impl SkylineLdlt {
     /// The forward sweep over rows `0..end` of columns `c0..c0 + M` (of `stride`
     /// interleaved), each row's sum taken in order from -0.0, as `Iterator::sum` does:
     /// the rows ahead of the wheels, where only the full columns are swept. The columns
-    /// side by side make independent chains the processor runs together.
+    /// side by side make independent chains the processor runs together, and the newest
+    /// term, `z_{i-1}`, comes last: only its multiply, one add and the subtraction wait
+    /// for the row before.
     fn forward_in_order<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, end: usize) {
         for i in 0..end {
             let (fi, oi) = self.rows[i];
@@ -221,12 +208,11 @@ impl SkylineLdlt {
         let n = self.order();
         for i in start..n {
             let (fi, oi) = self.rows[i];
-            let li = &self.l[oi..oi + i - fi];
-            let sum = block_dot_strided::<M>(li, &b[fi * stride + c0..], stride);
-            let zi = &mut b[i * stride + c0..i * stride + c0 + M];
-            for c in 0..M {
-                zi[c] -= sum[c];
-            }
+            let Some((&newest, rest)) = self.l[oi..oi + i - fi].split_last() else { continue };
+            let sum = block_dot_strided::<M>(rest, &b[fi * stride + c0..], stride);
+            let (head, tail) = b.split_at_mut(i * stride);
+            let x_newest = &head[(i - 1) * stride + c0..(i - 1) * stride + c0 + M];
+            eliminate::<M>(&mut tail[c0..c0 + M], sum, newest, x_newest);
         }
         for (i, &s) in self.inv_d.iter().enumerate() {
             for z in &mut b[i * stride + c0..i * stride + c0 + M] {
@@ -235,13 +221,10 @@ impl SkylineLdlt {
         }
         for j in (0..n).rev() {
             let (lj, oj) = self.lt_rows[j];
-            let uj = &self.lt[oj..oj + lj - j];
+            let Some((&newest, rest)) = self.lt[oj..oj + lj - j].split_first() else { continue };
             let (head, tail) = b.split_at_mut((j + 1) * stride);
-            let sum = block_dot_strided::<M>(uj, tail.get(c0..).unwrap_or(&[]), stride);
-            let zj = &mut head[j * stride + c0..j * stride + c0 + M];
-            for c in 0..M {
-                zj[c] -= sum[c];
-            }
+            let sum = block_dot_strided::<M>(rest, tail.get(stride + c0..).unwrap_or(&[]), stride);
+            eliminate::<M>(&mut head[j * stride + c0..j * stride + c0 + M], sum, newest, &tail[c0..c0 + M]);
         }
     }
 
@@ -252,12 +235,10 @@ impl SkylineLdlt {
         // Forward: z_i = b_i - Σ L_ij z_j (rows before `start` are done).
         for i in start..n {
             let (fi, oi) = self.rows[i];
-            let li = &self.l[oi..oi + i - fi];
-            let sum = block_dot::<M>(li, &b[fi * M..i * M]);
-            let zi = &mut b[i * M..i * M + M];
-            for c in 0..M {
-                zi[c] -= sum[c];
-            }
+            let Some((&newest, rest)) = self.l[oi..oi + i - fi].split_last() else { continue };
+            let sum = block_dot::<M>(rest, &b[fi * M..(i - 1) * M]);
+            let (head, tail) = b.split_at_mut(i * M);
+            eliminate::<M>(&mut tail[..M], sum, newest, &head[(i - 1) * M..]);
         }
         // Diagonal.
         for (zi, &s) in b.chunks_exact_mut(M).zip(&self.inv_d) {
@@ -268,14 +249,25 @@ impl SkylineLdlt {
         // Backward: x_j = z_j - Σ_{i>j} L_ij x_i, from the last row up.
         for j in (0..n).rev() {
             let (lj, oj) = self.lt_rows[j];
-            let uj = &self.lt[oj..oj + lj - j];
+            let Some((&newest, rest)) = self.lt[oj..oj + lj - j].split_first() else { continue };
             let (head, tail) = b.split_at_mut((j + 1) * M);
-            let sum = block_dot::<M>(uj, &tail[..(lj - j) * M]);
-            let zj = &mut head[j * M..];
-            for c in 0..M {
-                zj[c] -= sum[c];
-            }
+            let sum = block_dot::<M>(rest, &tail[M..(lj - j) * M]);
+            eliminate::<M>(&mut head[j * M..j * M + M], sum, newest, &tail[..M]);
         }
+    }
+}
+
+/// `z_c = (z_c - rest_c) - newest · x_c` for the `M` columns: one row of a sweep, where
+/// `x` is the row solved just before (`z_{i-1}` forward, `x_{j+1}` backward) and `rest`
+/// the sum over the row's older entries.
+///
+/// The sweep is a chain: each row waits for the one before. Keeping the newest term out
+/// of the sum leaves one multiply and one subtraction on that chain; the older entries'
+/// sum does not wait for the previous row and runs ahead of it.
+#[inline(always)]
+fn eliminate<const M: usize>(z: &mut [f64], rest: [f64; M], newest: f64, x: &[f64]) {
+    for c in 0..M {
+        z[c] = (z[c] - rest[c]) - newest * x[c];
     }
 }
 
@@ -335,22 +327,6 @@ fn block_dot_strided<const M: usize>(a: &[f64], x: &[f64], stride: usize) -> [f6
         sum[c] = acc0[c] + acc1[c];
     }
     sum
-}
-
-/// `Σ a_k x_k` with four partial sums.
-#[inline]
-fn dot_four_sums(a: &[f64], x: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    for (a4, x4) in a.chunks_exact(4).zip(x.chunks_exact(4)) {
-        for k in 0..4 {
-            acc[k] += a4[k] * x4[k];
-        }
-    }
-    let done = a.len() - a.len() % 4;
-    for k in done..a.len() {
-        acc[0] += a[k] * x[k];
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 #[cfg(test)]
