@@ -1,5 +1,7 @@
 //! One paper case and its floor (one solve per step), for instruction counts:
-//! `valgrind --tool=callgrind --toggle-collect='*time_loop*' --toggle-collect='*floor*' target/release/examples/floor_ratio`
+//! `valgrind --tool=callgrind --collect-atstart=no --toggle-collect='floor_ratio::time_loop' --toggle-collect='floor_ratio::floor' target/release/examples/floor_ratio`
+//! (a glob such as `*time_loop*` also matches the library's `time_loop`, whose entry toggles
+//! collection off again).
 use vtb::model::preset::{IrregularityKind, paper_case};
 use vtb::solve::{PreparedCase, SimulationOptions};
 
