@@ -190,8 +190,7 @@ fn merge_reads_the_folders_a_library_caller_writes() {
         let report = run_cases(&cases, RunOptions { threads: 1, ..Default::default() }).unwrap();
         let folder = StudyFolder::new(dir.join(StudyFolder::shard_name(&i.to_string(), 2)));
         std::fs::create_dir_all(folder.root()).unwrap();
-        let records: Vec<CaseRecord> = cases.iter().zip(&report.outcomes).map(|(c, o)| CaseRecord::of(c, o)).collect();
-        folder.write_outcomes(&records).unwrap();
+        folder.write_outcomes(cases.iter().zip(&report.outcomes).map(|(c, o)| CaseRecord::of(c, o))).unwrap();
         let facts = TableFacts {
             study_file: study_path.display().to_string(),
             threads: 1,

@@ -156,8 +156,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     outcomes.sort_by_key(|o| o.index);
     // Every outcome exactly as computed: the part a merge reads, and what `--resume` on
     // a finished run reuses.
-    let records: Vec<CaseRecord> = cases.iter().zip(&outcomes).map(|(c, o)| CaseRecord::of(c, o)).collect();
-    folder.write_outcomes(&records)?;
+    folder.write_outcomes(cases.iter().zip(&outcomes).map(|(c, o)| CaseRecord::of(c, o)))?;
     if !args.verdict.quiet {
         eprintln!(
             "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",

@@ -122,10 +122,23 @@ impl StudyFolder {
         Ok(records)
     }
 
-    /// Writes the records of a finished run, whole or not at all.
-    pub fn write_outcomes(&self, records: &[CaseRecord]) -> Result<()> {
-        let lines: Vec<String> = records.iter().map(serde_json::to_string).collect::<Result<_, _>>()?;
-        super::atomic::write_text(&self.outcomes(), &(lines.join("\n") + "\n"))
+    /// Writes the records of a finished run, one JSON line each, whole or not at all.
+    /// They are written as they come: at the 100,000-case limit the file is hundreds of
+    /// MB, which neither the records nor their text should hold in memory at once.
+    pub fn write_outcomes(&self, records: impl IntoIterator<Item = CaseRecord>) -> Result<()> {
+        use std::io::Write;
+        super::atomic::write_atomically(&self.outcomes(), |w| {
+            let mut any = false;
+            for record in records {
+                if any {
+                    w.write_all(b"\n")?;
+                }
+                serde_json::to_writer(&mut *w, &record)?;
+                any = true;
+            }
+            w.write_all(b"\n")?;
+            Ok(())
+        })
     }
 
     /// The peak table of a finished run.
