@@ -95,6 +95,26 @@ impl Scheme {
         }
     }
 
+    /// [`Scheme::advance`], `u_s` given up: Newmark takes it as the new `u` by swapping
+    /// the two vectors (no copy), and leaves the old `u` in `u_s`.
+    pub fn advance_taking(
+        &self,
+        u_s: &mut Vec<f64>,
+        ha: &[f64],
+        hv: &[f64],
+        u: &mut Vec<f64>,
+        v: &mut [f64],
+        a: &mut [f64],
+    ) {
+        match *self {
+            Scheme::Newmark(c) => {
+                c.update(u_s, ha, hv, v, a);
+                std::mem::swap(u, u_s);
+            }
+            Scheme::WilsonTheta { .. } => self.advance(u_s, ha, hv, u, v, a),
+        }
+    }
+
     /// The damping ratio the scheme itself adds to an undamped oscillator of circular
     /// frequency `omega_rad_s`: from the eigenvalues `λ = ρ e^{±iφ}` of one step's
     /// amplification of the state `(u, u̇, ü)`, `ξ̄ = -ln ρ / √(ln² ρ + φ²)` (Hughes, *The

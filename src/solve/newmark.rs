@@ -35,7 +35,11 @@ impl NewmarkCoefficients {
 
     /// Fills `h_a` and `h_v` from the state at the start of the step.
     pub fn history(&self, u: &[f64], v: &[f64], a: &[f64], ha: &mut [f64], hv: &mut [f64]) {
-        for i in 0..u.len() {
+        // Slices of one length up front: the loop then runs without bounds checks, in
+        // vector registers (the same operations, lane by lane).
+        let n = u.len();
+        let (v, a, ha, hv) = (&v[..n], &a[..n], &mut ha[..n], &mut hv[..n]);
+        for i in 0..n {
             ha[i] = self.a0 * u[i] + self.a2 * v[i] + self.a3 * a[i];
             hv[i] = self.a1 * u[i] + self.a4 * v[i] + self.a5 * a[i];
         }
@@ -43,7 +47,9 @@ impl NewmarkCoefficients {
 
     /// Velocity and acceleration at the end of the step from the new displacement.
     pub fn update(&self, u_new: &[f64], ha: &[f64], hv: &[f64], v: &mut [f64], a: &mut [f64]) {
-        for i in 0..u_new.len() {
+        let n = u_new.len();
+        let (ha, hv, v, a) = (&ha[..n], &hv[..n], &mut v[..n], &mut a[..n]);
+        for i in 0..n {
             a[i] = self.a0 * u_new[i] - ha[i];
             v[i] = self.a1 * u_new[i] - hv[i];
         }

@@ -137,7 +137,7 @@ pub(super) fn time_loop_batch(
             if failed[b].is_some() {
                 continue;
             }
-            match c.finish_step(t, &mut states[b], &known[b], &next[b]) {
+            match c.finish_step(t, &mut states[b], &known[b], &mut next[b]) {
                 Ok(()) => observers[b].record(t, x_start + run.distance_at(t), &states[b], &states[b].wheel_load),
                 Err(e) => failed[b] = Some(e),
             }

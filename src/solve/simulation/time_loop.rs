@@ -125,16 +125,17 @@ impl<'a> PreparedCase<'a> {
         }
     }
 
-    /// Advances the state to the step's end `t` from its solution at the solve time.
+    /// Advances the state to the step's end `t` from its solution at the solve time;
+    /// `next.q` is used up (it holds the old displacements after).
     pub(super) fn finish_step(
         &self,
         t: f64,
         state: &mut LoopState,
         known: &StepRhs,
-        next: &StepNext,
+        next: &mut StepNext,
     ) -> Result<(), SolveError> {
         let scheme = &self.scheme;
-        scheme.advance(&next.q, &known.ha, &known.hv, &mut state.q, &mut state.qd, &mut state.qdd);
+        scheme.advance_taking(&mut next.q, &known.ha, &known.hv, &mut state.q, &mut state.qd, &mut state.qdd);
         scheme.advance(&next.u, &known.ha_u, &known.hv_u, &mut state.u, &mut state.ud, &mut state.udd);
         for j in 0..state.contact.len() {
             let inertia_start = state.wheel_load[j] - state.contact[j];
@@ -184,6 +185,6 @@ impl<'a> PreparedCase<'a> {
         c.step.solve(&self.factor, &inputs, &wheel_in, out, wheel_out).map_err(|e| contact_failure(e, k, t))?;
         self.scheme.advance(&c.w_next, &c.ha_w, &c.hv_w, &mut state.w, &mut state.wd, &mut state.wdd);
         state.compression.copy_from_slice(&c.compression_next);
-        self.finish_step(t, state, &scratch.known, &scratch.next)
+        self.finish_step(t, state, &scratch.known, &mut scratch.next)
     }
 }
