@@ -125,7 +125,10 @@ impl StudyFolder {
     /// Writes the records of a finished run, one JSON line each, whole or not at all.
     /// They are written as they come: at the 100,000-case limit the file is hundreds of
     /// MB, which neither the records nor their text should hold in memory at once.
-    pub fn write_outcomes(&self, records: impl IntoIterator<Item = CaseRecord>) -> Result<()> {
+    pub fn write_outcomes<R: std::borrow::Borrow<CaseRecord>>(
+        &self,
+        records: impl IntoIterator<Item = R>,
+    ) -> Result<()> {
         use std::io::Write;
         super::atomic::write_atomically(&self.outcomes(), |w| {
             let mut any = false;
@@ -133,7 +136,7 @@ impl StudyFolder {
                 if any {
                     w.write_all(b"\n")?;
                 }
-                serde_json::to_writer(&mut *w, &record)?;
+                serde_json::to_writer(&mut *w, record.borrow())?;
                 any = true;
             }
             w.write_all(b"\n")?;

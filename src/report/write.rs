@@ -166,9 +166,11 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable, threads:
         std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
         text.push_str("\n## Charts\n\nPeaks against each swept parameter (PNG beside each SVG):\n\n");
         // Each chart is drawn and encoded on its own (a few hundred charts take seconds
-        // on one core), on as many threads as the run had.
+        // on one core), on as many threads as the run had, but never more than this
+        // machine's cores (a merge's count is the sum over its shards' machines).
         use rayon::prelude::*;
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.clamp(1, cores)).build()?;
         pool.install(|| {
             drawn
                 .charts
