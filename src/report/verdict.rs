@@ -324,13 +324,7 @@ impl Verdict {
 /// shards that cannot be merged): the same schema, with `outcome = "error"`, the exit
 /// code and the message.
 pub fn error_json(message: &str, exit_code: u8) -> String {
-    let doc = serde_json::json!({
-        "schema": JSON_SCHEMA,
-        "outcome": "error",
-        "exit_code": exit_code,
-        "error": message,
-    });
-    serde_json::to_string_pretty(&doc).unwrap_or_default()
+    no_verdict_json("error", message, exit_code)
 }
 
 /// A JUnit report for a command that could not make a verdict (shards that cannot be
@@ -349,9 +343,15 @@ pub fn error_junit(study: &str, message: &str) -> String {
 /// The `--json` document of a run stopped by Ctrl-C or SIGTERM: `outcome =
 /// "interrupted"`, the exit code (130) and what was kept.
 pub fn interrupted_json(message: &str, exit_code: u8) -> String {
+    no_verdict_json("interrupted", message, exit_code)
+}
+
+/// The `--json` document of a command that ended without a verdict: `outcome`, the exit
+/// code and the message.
+fn no_verdict_json(outcome: &str, message: &str, exit_code: u8) -> String {
     let doc = serde_json::json!({
         "schema": JSON_SCHEMA,
-        "outcome": "interrupted",
+        "outcome": outcome,
         "exit_code": exit_code,
         "error": message,
     });

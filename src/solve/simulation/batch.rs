@@ -174,8 +174,7 @@ fn interleave(known: &[StepRhs], part: impl Fn(&StepRhs) -> &Vec<f64>, out: &mut
 /// [`interleave`] of `M` cases, the loop over them unrolled.
 fn interleave_of<const M: usize>(known: &[StepRhs], part: impl Fn(&StepRhs) -> &Vec<f64>, out: &mut [f64]) {
     let columns: [&[f64]; M] = std::array::from_fn(|b| part(&known[b]).as_slice());
-    let n = out.len() / M;
-    for (d, row) in out.chunks_exact_mut(M).enumerate().take(n) {
+    for (d, row) in out.chunks_exact_mut(M).enumerate() {
         for b in 0..M {
             row[b] = columns[b][d];
         }
