@@ -53,12 +53,16 @@ fn spawn(study: &Path, out: &Path, extra: &[&str]) -> Child {
         .unwrap()
 }
 
-/// Finished cases recorded so far in `out`'s part files (whole lines only).
+/// Finished cases recorded so far in `out`'s part files: distinct cases of whole lines
+/// (a resumed run records the cases it reuses again in its own part file).
 fn recorded(out: &Path) -> usize {
     let Ok(dir) = std::fs::read_dir(out.join("progress")) else { return 0 };
-    dir.filter_map(|e| std::fs::File::open(e.ok()?.path()).ok())
-        .map(|f| std::io::BufReader::new(f).lines().map_while(Result::ok).count())
-        .sum()
+    let cases: std::collections::HashSet<u64> = dir
+        .filter_map(|e| std::fs::File::open(e.ok()?.path()).ok())
+        .flat_map(|f| std::io::BufReader::new(f).lines().map_while(Result::ok))
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(&l).ok()?["case_index"].as_u64())
+        .collect();
+    cases.len()
 }
 
 /// Waits until at least `n` cases are recorded, then sends `signal` to the process.
@@ -71,6 +75,24 @@ fn interrupt_after(child: &mut Child, out: &Path, n: usize, signal: &str) {
     }
     let ok = Command::new("kill").args([signal, &child.id().to_string()]).status().unwrap().success();
     assert!(ok, "kill {signal}");
+}
+
+/// The records of `out/outcomes.jsonl` in its order, without the solve times (and so
+/// without the checksums over them).
+fn records(out: &Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(out.join("outcomes.jsonl")).unwrap();
+    let records: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| {
+            let mut r: serde_json::Value = serde_json::from_str(l).unwrap();
+            let o = r.as_object_mut().unwrap();
+            o.remove("solve_s");
+            o.remove("checksum");
+            r
+        })
+        .collect();
+    assert_eq!(records.len(), N_CASES);
+    records
 }
 
 fn tables(out: &Path) -> (Vec<u8>, Vec<u8>) {
@@ -121,6 +143,7 @@ fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(err.contains(&format!("{after_int} of {N_CASES} cases already done")), "{err}");
     assert_eq!(tables(&out), reference, "the resumed table is the uninterrupted one");
+    assert_eq!(records(&out), records(&whole), "the resumed outcomes.jsonl is the uninterrupted one, but for times");
     assert!(!out.join("progress").exists());
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();

@@ -4,9 +4,9 @@ use super::{
     EXIT_FAILED, EXIT_USAGE, UsageError, create_out_dir, lock_folder, report_verdict, study_warnings, write_results,
 };
 use crate::report::manifest::{Manifest, MergedPart};
+use crate::report::rows::CaseRow;
 use crate::report::write::TableFacts;
 use crate::report::{CaseRecord, StudyFolder};
-use crate::response::CaseOutcome;
 use crate::study::Study;
 use crate::study::fingerprint::{case_fingerprint, study_fingerprint};
 use anyhow::{Result, bail};
@@ -144,7 +144,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         return Ok(ExitCode::from(code));
     }
-    let outcomes: Vec<CaseOutcome> = study
+    let rows: Vec<CaseRow> = study
         .cases
         .iter()
         .zip(&found)
@@ -153,7 +153,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             if r.fingerprint != case_fingerprint(c) {
                 bail!("{}: the record of case {} is of another model", parts[f[0].0].dir(), c.name);
             }
-            Ok(r.outcome(c.index))
+            Ok(CaseRow::of(c, &r.outcome(c.index)))
         })
         .collect::<Result<_>>()?;
 
@@ -186,6 +186,6 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
     let verdict =
-        write_results(&folder, &study, &study.cases, &outcomes, &facts, args, lock_warning.into_iter().collect())?;
+        write_results(&folder, &study, &study.cases, &rows, &facts, args, lock_warning.into_iter().collect())?;
     report_verdict(verdict, args, facts.wall_s)
 }

@@ -16,10 +16,10 @@ mod slurm;
 use crate::cli::Command;
 use crate::cli::VerdictArgs;
 use crate::report::StudyFolder;
+use crate::report::rows::CaseRow;
 use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::warnings::{WarningNote, case_warnings, shared_warnings};
 use crate::report::write::{self, TableFacts};
-use crate::response::CaseOutcome;
 use crate::study::{Problem, Study, StudyCase, StudyError};
 use anyhow::{Context, Result, bail};
 use std::path::Path;
@@ -86,12 +86,12 @@ fn write_results(
     folder: &StudyFolder,
     study: &Study,
     cases: &[StudyCase],
-    outcomes: &[CaseOutcome],
+    rows: &[CaseRow],
     facts: &TableFacts,
     args: &VerdictArgs,
     extra_warnings: Vec<WarningNote>,
 ) -> Result<Verdict> {
-    let written = write::write_results(folder, study, cases, outcomes, facts)?;
+    let written = write::write_results(folder, study, cases, rows, facts)?;
     let mut warnings = written.warnings.clone();
     warnings.extend(extra_warnings);
     if !args.quiet {

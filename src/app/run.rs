@@ -1,18 +1,19 @@
 //! `vtb run`: a study (or a shard of it) with its journal, resume and clean stop.
 
 use super::{EXIT_INTERRUPTED, EXIT_OK, create_out_dir, load, lock_folder, write_results};
+use crate::report::rows::CaseRow;
 use crate::report::write::TableFacts;
-use crate::report::{CaseRecord, StudyFolder, atomic::discard, folder::FINISHED_FILES};
-use crate::response::CaseOutcome;
+use crate::report::{StudyFolder, atomic::discard, atomic::write_atomically, folder::FINISHED_FILES};
 use crate::run::{journal, runner};
 use crate::study::{Study, StudyCase};
 use anyhow::{Context, Result, bail};
 use std::borrow::Cow;
 use std::io::IsTerminal;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
 
 pub(super) struct RunArgs {
     pub(super) out: Option<PathBuf>,
@@ -103,16 +104,20 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         let file = folder.root().join(name);
         discard(&file).with_context(|| format!("cannot replace {}", file.display()))?;
     }
-    let (done, todo): (Vec<CaseOutcome>, Cow<[StudyCase]>) = if args.resume {
-        let (done, todo) = resumed(&folder, &cases, args.verdict.quiet)?;
-        (done, Cow::Owned(todo))
-    } else {
-        (vec![], Cow::Borrowed(&cases[..]))
-    };
-
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
         .with_context(|| format!("cannot record progress in {}", folder.progress_dir().display()))?;
+    // The table's rows, as cases end: each outcome itself is dropped once its record is
+    // in the journal (at the case limit the outcomes would hold hundreds of MB).
+    let (rows, todo): (Vec<CaseRow>, Cow<[StudyCase]>) = if args.resume {
+        let (rows, todo) = resumed(&folder, &cases, &journal, args.verdict.quiet)?;
+        (rows, Cow::Owned(todo))
+    } else {
+        (Vec::with_capacity(cases.len()), Cow::Borrowed(&cases[..]))
+    };
+    let resumed_cases = rows.len();
+    let rows = Mutex::new(rows);
+
     let progress = !args.verdict.quiet && std::io::stderr().is_terminal();
     let started = std::time::SystemTime::now();
     let t0 = std::time::Instant::now();
@@ -123,18 +128,14 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         stop: Some(&stop),
         max_batch: max_batch_from_env()?,
     };
-    let report = runner::run_cases(&todo, options)?;
+    let report = runner::run_cases_into(&todo, options, |i, outcome| {
+        let row = CaseRow::of(&todo[i], &outcome);
+        rows.lock().unwrap_or_else(|p| p.into_inner()).push(row);
+    })?;
     let wall_s = t0.elapsed().as_secs_f64();
-    let journal_warning = report.journal_error.as_ref().map(|e| crate::report::warnings::WarningNote {
-        kind: "journal".into(),
-        text: format!("{e}: an interruption now would lose finished cases"),
-        cases: 0,
-        first_case: String::new(),
-        every_case: false,
-    });
     if report.stopped {
         let given_out = (folder != default_folder).then_some(&folder);
-        let finished = done.len() + report.outcomes.len();
+        let finished = resumed_cases + report.finished;
         let message = print_interrupted(path, given_out, shard, finished, cases.len(), &folder);
         if args.verdict.json {
             println!("{}", crate::report::verdict::interrupted_json(&message, EXIT_INTERRUPTED));
@@ -148,15 +149,35 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         threads: n_threads,
         charts: shard.is_none(),
         shard,
-        resumed_cases: Some(done.len()),
+        resumed_cases: Some(resumed_cases),
         merged_from: None,
     };
-    let mut outcomes = done;
-    outcomes.extend(report.outcomes);
-    outcomes.sort_by_key(|o| o.index);
-    // Every outcome exactly as computed: the part a merge reads, and what `--resume` on
-    // a finished run reuses.
-    folder.write_outcomes(cases.iter().zip(&outcomes).map(|(c, o)| CaseRecord::of(c, o)))?;
+    let mut rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
+    rows.sort_by_key(|r| r.index);
+    // Every outcome exactly as computed, in the cases' order: the part a merge reads, and
+    // what `--resume` on a finished run reuses. Copied from the journal, which holds
+    // each case's record as it was written when the case ended.
+    let mut unrecorded = 0;
+    write_atomically(&folder.outcomes(), |w| {
+        unrecorded = journal.copy_records(cases.iter().map(|c| c.index), w)?;
+        if cases.is_empty() {
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })?;
+    let journal_warning = report.journal_error.as_ref().map(|e| crate::report::warnings::WarningNote {
+        kind: "journal".into(),
+        text: match unrecorded {
+            0 => format!("{e}: an interruption now would lose finished cases"),
+            n => format!(
+                "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them and `vtb merge` or \
+                 `--resume` would run them again"
+            ),
+        },
+        cases: 0,
+        first_case: String::new(),
+        every_case: false,
+    });
     if !args.verdict.quiet {
         eprintln!(
             "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
@@ -170,7 +191,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         &folder,
         &study,
         &cases,
-        &outcomes,
+        &rows,
         &facts,
         &args.verdict,
         journal_warning.into_iter().chain(lock_warning).collect(),
@@ -234,15 +255,27 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
     }
 }
 
-/// The cases an interrupted (or finished) run of the same models already did, and the
-/// cases left to run.
-fn resumed(folder: &StudyFolder, cases: &[StudyCase], quiet: bool) -> Result<(Vec<CaseOutcome>, Vec<StudyCase>)> {
+/// The rows of the cases an interrupted (or finished) run of the same models already
+/// did, each recorded again in this run's `journal` (so that it holds every case of the
+/// table), and the cases left to run.
+fn resumed(
+    folder: &StudyFolder,
+    cases: &[StudyCase],
+    journal: &journal::Journal,
+    quiet: bool,
+) -> Result<(Vec<CaseRow>, Vec<StudyCase>)> {
     let (records, torn) = journal::read_records(folder, true)
         .with_context(|| format!("cannot read {}", folder.progress_dir().display()))?;
     let (mut done, mut todo) = (vec![], vec![]);
     for c in cases {
         match records.get(&crate::study::fingerprint::case_fingerprint(c)) {
-            Some(r) => done.push(r.outcome(c.index)),
+            Some(r) => {
+                let outcome = r.outcome(c.index);
+                journal
+                    .record(c, &outcome)
+                    .with_context(|| format!("cannot record case {} in {}", c.name, journal.path().display()))?;
+                done.push(CaseRow::of(c, &outcome));
+            }
             None => todo.push(c.clone()),
         }
     }

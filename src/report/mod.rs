@@ -17,6 +17,7 @@ pub mod parquet;
 pub mod record;
 #[cfg(feature = "plots")]
 pub mod render;
+pub mod rows;
 pub mod stats;
 pub mod summary;
 pub mod table;

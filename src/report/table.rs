@@ -3,9 +3,9 @@
 //!
 //! Kept as plain columns here; [`super::parquet`] alone turns it into files.
 
-use super::number::round_time_s;
+use super::rows::CaseRow;
+use crate::response::CaseOutcome;
 use crate::response::columns::PEAK_COLUMNS;
-use crate::response::{CaseOutcome, CasePeaks, Extremes};
 use crate::study::{AxisValue, Param, Study, StudyCase};
 use std::collections::HashMap;
 
@@ -49,59 +49,53 @@ impl PeakTable {
     /// `case_index`, `case`, the parameter columns, the peak columns (then one set per
     /// extra bridge point and per vehicle of a train), `status`, `message`, the peak times.
     pub fn from_outcomes(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
+        Self::from_rows(study, cases, &super::rows::rows_of(cases, outcomes))
+    }
+
+    /// As [`PeakTable::from_outcomes`], from the cases' [`CaseRow`]s.
+    pub fn from_rows(study: &Study, cases: &[StudyCase], rows: &[CaseRow]) -> Self {
         let mut columns = vec![
             ("case_index".to_string(), ColumnData::Index(cases.iter().map(|c| c.index as u64).collect())),
             ("case".to_string(), ColumnData::Text(cases.iter().map(|c| Some(c.name.clone())).collect())),
         ];
         columns.extend(parameter_columns(study, cases));
         columns.extend(frequency_columns(cases));
-        // Each case's outcome, found through a map: a scan per case is quadratic at the
+        // Each case's row, found through a map: a scan per case is quadratic at the
         // 100,000-case limit.
-        let by_index: HashMap<usize, &CaseOutcome> = outcomes.iter().map(|o| (o.index, o)).collect();
-        let outcome_of = |c: &StudyCase| by_index.get(&c.index).copied();
-        let peaks: Vec<Option<&CasePeaks>> =
-            cases.iter().map(|c| outcome_of(c).and_then(|o| o.result.as_ref().ok())).collect();
-        let number = |f: &dyn Fn(&CasePeaks) -> Option<f64>| -> ColumnData {
-            ColumnData::Number(peaks.iter().map(|p| p.and_then(f).filter(|v| v.is_finite())).collect())
+        let by_index: HashMap<usize, &CaseRow> = rows.iter().map(|r| (r.index, r)).collect();
+        let row_of = |c: &StudyCase| by_index.get(&c.index).copied();
+        let ran: Vec<Option<&CaseRow>> = cases.iter().map(|c| row_of(c).filter(|r| r.ran())).collect();
+        let number = |f: &dyn Fn(&CaseRow) -> Option<f64>| -> ColumnData {
+            ColumnData::Number(ran.iter().map(|r| r.and_then(f)).collect())
         };
-        for col in PEAK_COLUMNS {
-            columns.push((col.name.to_string(), number(&|p| Some((col.value)(p)))));
+        for (k, col) in PEAK_COLUMNS.iter().enumerate() {
+            columns.push((col.name.to_string(), number(&|r| r.peak(k))));
         }
-        columns.extend(point_columns(&peaks, &number));
-        columns.extend(vehicle_columns(&peaks, &number));
+        columns.extend(point_columns(&ran, &number));
+        columns.extend(vehicle_columns(&ran, &number));
         // A warning every case of the study has is the study's: given once, in the summary
         // (computed over the whole study, so that a shard's rows are the study's rows).
         let study_wide = super::warnings::shared_warnings(&study.cases);
         let (status, message): (Vec<_>, Vec<_>) = cases
             .iter()
-            .map(|c| match outcome_of(c).map(|o| &o.result) {
-                Some(Ok(peaks)) => {
-                    let mut texts: Vec<String> = peaks.contact_loss_note().into_iter().collect();
+            .map(|c| match row_of(c) {
+                Some(r) if r.ran() => {
+                    let mut texts: Vec<String> = r.contact_loss_note().map(str::to_string).into_iter().collect();
                     texts.extend(c.case.warnings().iter().map(|w| w.to_string()).filter(|w| !study_wide.contains(w)));
                     (Some(STATUS_OK.to_string()), Some(texts.join("; ")))
                 }
-                Some(Err(e)) => (Some(STATUS_FAILED.to_string()), Some(e.clone())),
+                Some(r) => (Some(STATUS_FAILED.to_string()), r.error().map(str::to_string)),
                 None => (Some(STATUS_FAILED.to_string()), Some("not run".to_string())),
             })
             .unzip();
         columns.push(("status".into(), ColumnData::Text(status)));
         columns.push(("message".into(), ColumnData::Text(message)));
         // Times to the resolution of each case's time step, without float noise.
-        let steps: Vec<f64> = cases.iter().map(|c| c.case.run_time_step_s()).collect();
-        let time = |f: &dyn Fn(&CasePeaks) -> f64| -> ColumnData {
-            ColumnData::Number(
-                peaks
-                    .iter()
-                    .zip(&steps)
-                    .map(|(p, &dt)| p.map(f).filter(|v| v.is_finite()).map(|t| round_time_s(t, dt)))
-                    .collect(),
-            )
-        };
-        for col in PEAK_COLUMNS {
-            columns.push((format!("{}_t_s", col.name), time(&|p| (col.time)(p))));
+        for (k, col) in PEAK_COLUMNS.iter().enumerate() {
+            columns.push((format!("{}_t_s", col.name), number(&|r| r.peak_time_s(k))));
         }
-        columns.push((WINDOW_START.into(), time(&|p| p.window_start_s)));
-        columns.push((WINDOW_END.into(), time(&|p| p.window_end_s)));
+        columns.push((WINDOW_START.into(), number(&|r| r.window_s().0)));
+        columns.push((WINDOW_END.into(), number(&|r| r.window_s().1)));
         Self { columns }
     }
 
@@ -212,46 +206,34 @@ pub fn shared_bridge_frequencies(cases: &[StudyCase]) -> Option<crate::solve::de
     if f.windows(2).all(|w| w[0] == w[1]) { f.first().copied().flatten() } else { None }
 }
 
-/// A column of the finite values `f` reads from each case's peaks.
-type NumberColumn<'a> = dyn Fn(&dyn Fn(&CasePeaks) -> Option<f64>) -> ColumnData + 'a;
+/// A column of the values `f` reads from each row of a case that ran.
+type NumberColumn<'a> = dyn Fn(&dyn Fn(&CaseRow) -> Option<f64>) -> ColumnData + 'a;
 
 /// Displacement, acceleration and EN-band acceleration of each extra bridge point.
-fn point_columns(peaks: &[Option<&CasePeaks>], number: &NumberColumn) -> Vec<(String, ColumnData)> {
-    let n_points = peaks.iter().flatten().map(|p| p.bridge_disp.len()).max().unwrap_or(0);
+fn point_columns(rows: &[Option<&CaseRow>], number: &NumberColumn) -> Vec<(String, ColumnData)> {
+    let n_points = rows.iter().flatten().map(|r| r.n_points()).max().unwrap_or(0);
     let mut columns = vec![];
     for k in 1..n_points {
-        columns.push((format!("bridge_p{k}_disp_mm"), number(&|p| p.bridge_disp.get(k).map(|e| e.max * 1e3))));
-        columns.push((format!("bridge_p{k}_acc_ms2"), number(&|p| p.bridge_acc.get(k).map(|e| e.abs_max().0))));
-        columns.push((format!("bridge_p{k}_acc_en_ms2"), number(&|p| p.bridge_acc_en.get(k).map(|e| e.abs_max().0))));
+        columns.push((format!("bridge_p{k}_disp_mm"), number(&|r| r.point(k, 0))));
+        columns.push((format!("bridge_p{k}_acc_ms2"), number(&|r| r.point(k, 1))));
+        columns.push((format!("bridge_p{k}_acc_en_ms2"), number(&|r| r.point(k, 2))));
     }
     columns
 }
 
 /// Per vehicle of a train (of more than one): its car body and the extremes over its
 /// wheels.
-fn vehicle_columns(peaks: &[Option<&CasePeaks>], number: &NumberColumn) -> Vec<(String, ColumnData)> {
-    let n_vehicles = peaks.iter().flatten().map(|p| p.front_wheels.len()).max().unwrap_or(0);
+fn vehicle_columns(rows: &[Option<&CaseRow>], number: &NumberColumn) -> Vec<(String, ColumnData)> {
+    let n_vehicles = rows.iter().flatten().map(|r| r.n_vehicles()).max().unwrap_or(0);
     let mut columns = vec![];
     if n_vehicles <= 1 {
         return columns;
     }
     for k in 0..n_vehicles {
-        let wheels = |p: &CasePeaks| -> Option<Vec<Extremes>> {
-            let (a, b) = (*p.front_wheels.get(k)?, *p.rear_wheels.get(k)?);
-            Some(p.contact[a..=b].to_vec())
-        };
-        columns
-            .push((format!("vehicle{k}_car_body_disp_mm"), number(&|p| p.car_body_disp.get(k).map(|e| e.max * 1e3))));
-        columns
-            .push((format!("vehicle{k}_car_body_acc_ms2"), number(&|p| p.car_body_acc.get(k).map(|e| e.abs_max().0))));
-        columns.push((
-            format!("vehicle{k}_contact_max_kn"),
-            number(&|p| wheels(p).map(|w| w.iter().map(|e| e.max).fold(f64::NEG_INFINITY, f64::max) / 1e3)),
-        ));
-        columns.push((
-            format!("vehicle{k}_contact_min_kn"),
-            number(&|p| wheels(p).map(|w| w.iter().map(|e| e.min).fold(f64::INFINITY, f64::min) / 1e3)),
-        ));
+        columns.push((format!("vehicle{k}_car_body_disp_mm"), number(&|r| r.vehicle(k, 0))));
+        columns.push((format!("vehicle{k}_car_body_acc_ms2"), number(&|r| r.vehicle(k, 1))));
+        columns.push((format!("vehicle{k}_contact_max_kn"), number(&|r| r.vehicle(k, 2))));
+        columns.push((format!("vehicle{k}_contact_min_kn"), number(&|r| r.vehicle(k, 3))));
     }
     columns
 }

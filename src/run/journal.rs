@@ -26,7 +26,15 @@ pub const SYNC_INTERVAL: Duration = Duration::from_secs(2);
 /// The part file this run appends to.
 pub struct Journal {
     path: PathBuf,
-    file: Mutex<(File, Instant)>,
+    file: Mutex<PartFile>,
+}
+
+/// The open part file, when it was last synced, and where each case's line is in it.
+struct PartFile {
+    file: File,
+    synced: Instant,
+    /// (case index, byte offset, length) of each line written whole, in writing order.
+    lines: Vec<(usize, u64, usize)>,
 }
 
 impl Journal {
@@ -37,7 +45,7 @@ impl Journal {
         let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
         let path = dir.join(format!("part-{stamp}-{}.jsonl", std::process::id()));
         let file = OpenOptions::new().create_new(true).append(true).open(&path)?;
-        Ok(Self { path, file: Mutex::new((file, Instant::now())) })
+        Ok(Self { path, file: Mutex::new(PartFile { file, synced: Instant::now(), lines: vec![] }) })
     }
 
     pub fn path(&self) -> &Path {
@@ -49,11 +57,15 @@ impl Journal {
         let mut line = serde_json::to_vec(&CaseRecord::of(case, outcome)).map_err(std::io::Error::other)?;
         line.push(b'\n');
         let mut guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        let (file, synced) = &mut *guard;
-        file.write_all(&line)?;
-        if synced.elapsed() >= SYNC_INTERVAL {
-            file.sync_data()?;
-            *synced = Instant::now();
+        let part = &mut *guard;
+        // The file's length, not a running count: a write cut short by a full disk
+        // leaves part of a line, and the lines after it start where the file ends.
+        let offset = part.file.metadata()?.len();
+        part.file.write_all(&line)?;
+        part.lines.push((case.index, offset, line.len()));
+        if part.synced.elapsed() >= SYNC_INTERVAL {
+            part.file.sync_data()?;
+            part.synced = Instant::now();
         }
         Ok(())
     }
@@ -61,7 +73,40 @@ impl Journal {
     /// Syncs what was written.
     pub fn sync(&self) -> std::io::Result<()> {
         let guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        guard.0.sync_data()
+        guard.file.sync_data()
+    }
+
+    /// Copies the line this run recorded for each case of `indices` (the last one, if a
+    /// case was recorded twice), in that order, to `out`: the records of a finished run,
+    /// read back from the part file one at a time instead of held in memory. Returns how
+    /// many of the cases have no line (their recording failed).
+    pub fn copy_records(
+        &self,
+        indices: impl IntoIterator<Item = usize>,
+        out: &mut dyn Write,
+    ) -> std::io::Result<usize> {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut lines = {
+            let guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            guard.lines.clone()
+        };
+        // Stable: of two lines of one case, the later stays last.
+        lines.sort_by_key(|&(index, _, _)| index);
+        let mut file = File::open(&self.path)?;
+        let (mut missing, mut line) = (0, vec![]);
+        for index in indices {
+            let end = lines.partition_point(|&(i, _, _)| i <= index);
+            match lines[..end].last() {
+                Some(&(i, offset, len)) if i == index => {
+                    line.resize(len, 0);
+                    file.seek(SeekFrom::Start(offset))?;
+                    file.read_exact(&mut line)?;
+                    out.write_all(&line)?;
+                }
+                _ => missing += 1,
+            }
+        }
+        Ok(missing)
     }
 }
 

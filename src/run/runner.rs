@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::panic::AssertUnwindSafe;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Cases in one batch, at most: the sweep carries one column per case besides the
 /// wheels' (`docs/benchmarks.md`, "Batches of cases").
@@ -51,18 +51,30 @@ pub struct RunReport {
 
 /// Runs `cases` with the solver, in batches of cases that share their steps.
 pub fn run_cases(cases: &[StudyCase], options: RunOptions) -> Result<RunReport, rayon::ThreadPoolBuildError> {
+    collected(cases.len(), |finished| run_cases_into(cases, options, finished))
+}
+
+/// As [`run_cases`], handing each case's outcome to `finished` (with the case's position
+/// in `cases`) as its batch ends, in no set order, instead of holding them all: a study's
+/// outcomes need not outlive their rows ([`crate::report::rows`]).
+pub fn run_cases_into(
+    cases: &[StudyCase],
+    options: RunOptions,
+    finished: impl Fn(usize, CaseOutcome) + Sync,
+) -> Result<RunEnd, rayon::ThreadPoolBuildError> {
     let max = match options.max_batch {
         0 => default_batch(cases.len(), options.threads),
         n => n,
     };
     let batches = plan_batches(cases, max);
-    run_batches_with(cases, &batches, options, |group| {
+    let solve = |group: &[&StudyCase]| -> Vec<Result<CasePeaks, String>> {
         let valid: Vec<_> = group.iter().map(|c| &c.case).collect();
         simulate_batch(&valid, &SimulationOptions::default())
             .into_iter()
             .map(|r| r.map(|o| o.peaks).map_err(|e| e.to_string()))
             .collect()
-    })
+    };
+    run_batches_into(cases, &batches, options, solve, finished)
 }
 
 /// The default largest batch: [`MAX_BATCH`], but small enough that every worker gets at
@@ -131,6 +143,45 @@ pub fn run_batches_with(
     options: RunOptions,
     solve: impl Fn(&[&StudyCase]) -> Vec<Result<CasePeaks, String>> + Sync,
 ) -> Result<RunReport, rayon::ThreadPoolBuildError> {
+    collected(cases.len(), |finished| run_batches_into(cases, batches, options, solve, finished))
+}
+
+/// How a run whose outcomes were handed out as they came ended.
+#[derive(Debug)]
+pub struct RunEnd {
+    /// Cases that ran (succeeded or failed); fewer than the cases when it was stopped.
+    pub finished: usize,
+    pub stopped: bool,
+    /// The first failure to record a case in the journal, if any (the run went on).
+    pub journal_error: Option<String>,
+}
+
+/// The [`RunReport`] of a run of `n_cases` that hands its outcomes to the function it is
+/// given: the outcomes collected, in the cases' order.
+fn collected(
+    n_cases: usize,
+    run: impl FnOnce(&(dyn Fn(usize, CaseOutcome) + Sync)) -> Result<RunEnd, rayon::ThreadPoolBuildError>,
+) -> Result<RunReport, rayon::ThreadPoolBuildError> {
+    let ran = Mutex::new(Vec::with_capacity(n_cases));
+    let end = run(&|i, o| ran.lock().unwrap_or_else(|p| p.into_inner()).push((i, o)))?;
+    let mut ran: Vec<(usize, CaseOutcome)> = ran.into_inner().unwrap_or_else(|p| p.into_inner());
+    ran.sort_by_key(|(i, _)| *i);
+    Ok(RunReport {
+        stopped: end.stopped,
+        outcomes: ran.into_iter().map(|(_, o)| o).collect(),
+        journal_error: end.journal_error,
+    })
+}
+
+/// As [`run_batches_with`], handing each outcome to `finished` as its batch ends
+/// ([`run_cases_into`]).
+pub fn run_batches_into(
+    cases: &[StudyCase],
+    batches: &[Vec<usize>],
+    options: RunOptions,
+    solve: impl Fn(&[&StudyCase]) -> Vec<Result<CasePeaks, String>> + Sync,
+    finished: impl Fn(usize, CaseOutcome) + Sync,
+) -> Result<RunEnd, rayon::ThreadPoolBuildError> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads).build()?;
     let bar = if options.progress {
         let bar = ProgressBar::new(cases.len() as u64);
@@ -163,36 +214,31 @@ pub fn run_batches_with(
                 .collect(),
         }
     };
-    let outcomes: Vec<Vec<(usize, CaseOutcome)>> = pool.install(|| {
-        batches
-            .par_iter()
-            .map(|batch| {
-                if stopped() {
-                    return vec![];
+    let n_finished = AtomicUsize::new(0);
+    pool.install(|| {
+        batches.par_iter().for_each(|batch| {
+            if stopped() {
+                return;
+            }
+            let group: Vec<&StudyCase> = batch.iter().map(|&i| &cases[i]).collect();
+            let t0 = std::time::Instant::now();
+            let results = guarded(&group);
+            let solve_s = t0.elapsed().as_secs_f64() / group.len() as f64;
+            for (&i, result) in batch.iter().zip(results) {
+                let outcome = CaseOutcome { index: cases[i].index, result, solve_s };
+                if let Some(j) = options.journal
+                    && let Err(e) = j.record(&cases[i], &outcome)
+                {
+                    let mut first = journal_error.lock().unwrap_or_else(|p| p.into_inner());
+                    first.get_or_insert_with(|| {
+                        format!("cannot record case {} in {}: {e}", cases[i].name, j.path().display())
+                    });
                 }
-                let group: Vec<&StudyCase> = batch.iter().map(|&i| &cases[i]).collect();
-                let t0 = std::time::Instant::now();
-                let results = guarded(&group);
-                let solve_s = t0.elapsed().as_secs_f64() / group.len() as f64;
-                let done: Vec<(usize, CaseOutcome)> = batch
-                    .iter()
-                    .zip(results)
-                    .map(|(&i, result)| (i, CaseOutcome { index: cases[i].index, result, solve_s }))
-                    .collect();
-                if let Some(j) = options.journal {
-                    for (i, outcome) in &done {
-                        if let Err(e) = j.record(&cases[*i], outcome) {
-                            let mut first = journal_error.lock().unwrap_or_else(|p| p.into_inner());
-                            first.get_or_insert_with(|| {
-                                format!("cannot record case {} in {}: {e}", cases[*i].name, j.path().display())
-                            });
-                        }
-                    }
-                }
-                bar.inc(done.len() as u64);
-                done
-            })
-            .collect()
+                finished(i, outcome);
+            }
+            n_finished.fetch_add(batch.len(), Ordering::SeqCst);
+            bar.inc(batch.len() as u64);
+        })
     });
     bar.finish_and_clear();
     if let Some(j) = options.journal
@@ -200,11 +246,10 @@ pub fn run_batches_with(
     {
         journal_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert_with(|| e.to_string());
     }
-    let mut ran: Vec<(usize, CaseOutcome)> = outcomes.into_iter().flatten().collect();
-    ran.sort_by_key(|(i, _)| *i);
-    Ok(RunReport {
-        stopped: ran.len() < cases.len(),
-        outcomes: ran.into_iter().map(|(_, o)| o).collect(),
+    let n_finished = n_finished.into_inner();
+    Ok(RunEnd {
+        finished: n_finished,
+        stopped: n_finished < cases.len(),
         journal_error: journal_error.into_inner().unwrap_or_else(|p| p.into_inner()),
     })
 }
