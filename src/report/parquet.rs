@@ -6,18 +6,36 @@ use super::table::{ColumnData, PeakTable};
 use polars::prelude::*;
 use std::path::Path;
 
+/// Rows of a table turned into one polars frame at a time when it is written: the frame
+/// copies its rows (about 0.7 KB each), so a whole 100,000-case table would add 70 MB.
+/// Each such chunk is one row group of the Parquet file.
+pub const ROWS_PER_WRITE: usize = 16_384;
+
 /// The table as a polars frame.
 pub fn to_frame(table: &PeakTable) -> PolarsResult<DataFrame> {
+    frame_of_rows(table, 0..table.n_rows())
+}
+
+/// The `rows` of the table as a polars frame.
+fn frame_of_rows(table: &PeakTable, rows: std::ops::Range<usize>) -> PolarsResult<DataFrame> {
     let columns: Vec<Column> = table
         .columns
         .iter()
         .map(|(name, data)| match data {
-            ColumnData::Index(v) => Column::new(name.as_str().into(), v.as_slice()),
-            ColumnData::Number(v) => Column::new(name.as_str().into(), v.as_slice()),
-            ColumnData::Text(v) => Column::new(name.as_str().into(), v.as_slice()),
+            ColumnData::Index(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
+            ColumnData::Number(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
+            ColumnData::Text(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
         })
         .collect();
     DataFrame::new_infer_height(columns)
+}
+
+/// The table in frames of at most [`ROWS_PER_WRITE`] rows (one, empty, for a table
+/// without rows).
+fn frames(table: &PeakTable) -> impl Iterator<Item = PolarsResult<DataFrame>> + '_ {
+    let n = table.n_rows();
+    let starts = (0..n.max(1)).step_by(ROWS_PER_WRITE);
+    starts.map(move |start| frame_of_rows(table, start..(start + ROWS_PER_WRITE).min(n)))
 }
 
 /// A frame read back (from Parquet or CSV) as a table.
@@ -85,15 +103,24 @@ pub fn write_tables(dir: &Path, table: &PeakTable, meta: &TableMetadata) -> anyh
 
 /// Writes `<stem>.parquet` (with `meta`) and `<stem>.csv` into `dir`, each whole or not
 /// at all.
+/// The rows go [`ROWS_PER_WRITE`] at a time, each chunk a frame of its own.
 pub fn write_named_tables(dir: &Path, stem: &str, table: &PeakTable, meta: &TableMetadata) -> anyhow::Result<()> {
-    let mut df = to_frame(table)?;
+    let schema = frame_of_rows(table, 0..0)?.schema().as_ref().clone();
     let kv = KeyValueMetadata::from_static(meta.pairs(table));
     write_atomically(&dir.join(format!("{stem}.parquet")), |f| {
-        ParquetWriter::new(f).with_key_value_metadata(Some(kv)).finish(&mut df)?;
+        let mut writer = ParquetWriter::new(f).with_key_value_metadata(Some(kv)).batched(&schema)?;
+        for frame in frames(table) {
+            writer.write_batch(&frame?)?;
+        }
+        writer.finish()?;
         Ok(())
     })?;
     write_atomically(&dir.join(format!("{stem}.csv")), |f| {
-        CsvWriter::new(f).include_header(true).finish(&mut df)?;
+        let mut writer = CsvWriter::new(f).include_header(true).batched(&schema)?;
+        for frame in frames(table) {
+            writer.write_batch(&frame?)?;
+        }
+        writer.finish()?;
         Ok(())
     })?;
     Ok(())
@@ -132,4 +159,53 @@ pub fn write_histories(base: &Path, columns: &[(String, &[f64])]) -> anyhow::Res
         CsvWriter::new(f).include_header(true).finish(&mut df)?;
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A table longer than one write's rows, with empty cells of each kind.
+    fn long_table(n: usize) -> PeakTable {
+        PeakTable {
+            columns: vec![
+                ("case_index".into(), ColumnData::Index((0..n as u64).collect())),
+                ("case".into(), ColumnData::Text((0..n).map(|i| (i % 7 != 3).then(|| format!("c{i}"))).collect())),
+                (
+                    "bridge_acc_ms2".into(),
+                    ColumnData::Number((0..n).map(|i| (i % 5 != 0).then(|| i as f64 / 3.0)).collect()),
+                ),
+            ],
+        }
+    }
+
+    #[test]
+    fn a_table_of_several_writes_reads_back_whole() {
+        let n = 2 * ROWS_PER_WRITE + 123;
+        let dir = std::env::temp_dir().join(format!("vtb-parquet-chunks-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let table = long_table(n);
+        write_named_tables(&dir, "t", &table, &TableMetadata::default()).unwrap();
+        assert_eq!(read_parquet(&dir.join("t.parquet")).unwrap(), table);
+        let csv = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+        assert_eq!(csv.lines().count(), n + 1, "one header, one line per row");
+        assert_eq!(csv.lines().filter(|l| l.starts_with("case_index")).count(), 1);
+        // Row 16,386 (line 16,387) is in the second write, and has all its cells.
+        assert_eq!(
+            csv.lines().nth(ROWS_PER_WRITE + 3),
+            Some(format!("{0},c{0},{1:?}", ROWS_PER_WRITE + 2, (ROWS_PER_WRITE + 2) as f64 / 3.0)).as_deref()
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_table_without_rows_has_its_header() {
+        let dir = std::env::temp_dir().join(format!("vtb-parquet-empty-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let table = long_table(0);
+        write_named_tables(&dir, "t", &table, &TableMetadata::default()).unwrap();
+        assert_eq!(read_parquet(&dir.join("t.parquet")).unwrap().n_rows(), 0);
+        assert_eq!(std::fs::read_to_string(dir.join("t.csv")).unwrap().trim(), "case_index,case,bridge_acc_ms2");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
