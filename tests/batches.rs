@@ -49,7 +49,8 @@ fn a_batch_gives_each_case_its_own_result_bit_for_bit() {
     let batches = plan_batches(&s.cases, 16);
     assert!(batches.iter().any(|b| b.len() >= 4), "dips and random samples at one speed share a batch: {batches:?}");
     for batch in &batches {
-        let cases: Vec<_> = batch.iter().map(|&i| &s.cases[i].case).collect();
+        let models: Vec<_> = batch.iter().map(|&i| s.cases[i].model().unwrap()).collect();
+        let cases: Vec<_> = models.iter().collect();
         let together = simulate_batch(&cases, &options);
         for (case, result) in cases.iter().zip(together) {
             let together = result.unwrap();
@@ -78,9 +79,11 @@ fn the_runner_batched_and_case_by_case_give_the_same_outcomes() {
 fn batches_hold_only_cases_that_share_their_steps() {
     let s = study(DIPS_VOIDS_RANDOM);
     for batch in plan_batches(&s.cases, 16) {
-        let first = s.cases[batch[0]].case.case();
+        let first = s.cases[batch[0]].model().unwrap();
+        let first = first.case();
         for &i in &batch {
-            let c = s.cases[i].case.case();
+            let c = s.cases[i].model().unwrap();
+            let c = c.case();
             assert_eq!(c.run.speed_m_per_s, first.run.speed_m_per_s, "one speed per batch");
             assert_eq!(c.irregularities.voids, first.irregularities.voids, "one set of supports per batch");
         }
@@ -113,7 +116,8 @@ values = [0.5, 1.0]
     assert!(plan_batches(&s.cases, 16).iter().all(|b| b.len() == 1), "a contact law is not linear: no batch");
     // Handed a batch anyway, simulate_batch falls back to one case at a time.
     let options = SimulationOptions::default();
-    let cases: Vec<_> = s.cases.iter().map(|c| &c.case).collect();
+    let models: Vec<_> = s.cases.iter().map(|c| c.model().unwrap()).collect();
+    let cases: Vec<_> = models.iter().collect();
     for (case, result) in cases.iter().zip(simulate_batch(&cases, &options)) {
         assert_eq!(bits(&result.unwrap().peaks), bits(&simulate_valid(case, &options).unwrap().peaks));
     }
@@ -139,7 +143,7 @@ fn a_panic_inside_a_batch_fails_only_its_case() {
                     if c.index == culprit {
                         panic!("forced panic in case {culprit}");
                     }
-                    simulate_valid(&c.case, &Default::default()).map(|r| r.peaks).map_err(|e| e.to_string())
+                    simulate_valid(&c.model().unwrap(), &Default::default()).map(|r| r.peaks).map_err(|e| e.to_string())
                 })
                 .collect()
         },
@@ -174,7 +178,8 @@ values = ["random_and_dip"]
     let batches = plan_batches(&s.cases, 16);
     assert_eq!(batches.iter().map(Vec::len).collect::<Vec<_>>(), [10]);
     let options = SimulationOptions::default();
-    let cases: Vec<_> = s.cases.iter().map(|c| &c.case).collect();
+    let models: Vec<_> = s.cases.iter().map(|c| c.model().unwrap()).collect();
+    let cases: Vec<_> = models.iter().collect();
     for (case, result) in cases.iter().zip(simulate_batch(&cases, &options)) {
         assert_eq!(bits(&result.unwrap().peaks), bits(&simulate_valid(case, &options).unwrap().peaks));
     }

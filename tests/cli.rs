@@ -89,7 +89,7 @@ fn run_writes_every_output_and_exits_0() {
             csv.column(col.name).unwrap().cast(&DataType::Float64).unwrap().f64().unwrap().iter().collect();
         assert_eq!(p, c, "{}: Parquet and CSV agree", col.name);
         for (i, case) in s.cases.iter().enumerate() {
-            let peaks = vtb::simulate(&case.case, &vtb::SimulationOptions::default()).unwrap().peaks;
+            let peaks = vtb::simulate(&case.model().unwrap(), &vtb::SimulationOptions::default()).unwrap().peaks;
             // A value the case does not have (NaN: no landing, no rail) is an empty cell.
             let want = Some((col.value)(&peaks)).filter(|v| v.is_finite());
             assert_eq!(p[i], want, "{} of case {i}: file equals memory", col.name);

@@ -28,7 +28,7 @@ fn a_panic_and_an_error_are_failed_rows_and_the_rest_is_untouched() {
     let report = run_cases_with(&study.cases, options, |c| match c.index {
         1 => panic!("forced panic in case 1"),
         2 => Err("forced error in case 2".into()),
-        _ => vtb::simulate(&c.case, &Default::default()).map(|r| r.peaks).map_err(|e| e.to_string()),
+        _ => vtb::simulate(&c.model().unwrap(), &Default::default()).map(|r| r.peaks).map_err(|e| e.to_string()),
     })
     .unwrap();
     assert!(!report.stopped);

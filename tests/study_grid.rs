@@ -39,7 +39,7 @@ values = [0.01, 0.02]
     for (i, c) in s.cases.iter().enumerate() {
         assert_eq!(c.index, i);
     }
-    let c = &s.cases[7].case;
+    let c = &s.cases[7].model().unwrap();
     assert!((c.run.speed_m_per_s - 100.0 / 3.6).abs() < 1e-12);
     assert_eq!(c.layout.spans[0].damping(), 0.02);
     assert_eq!(c.irregularities.dips.len(), 1);
@@ -59,7 +59,7 @@ fn ranges_are_built_by_index_and_keep_their_decimals() {
 fn kmh_and_ms_give_the_same_case() {
     let kmh = study(&format!("{BASE}[[axis]]\nname = \"speed_kmh\"\nvalues = [72]\n")).unwrap();
     let ms = study(&format!("{BASE}[[axis]]\nname = \"speed_ms\"\nvalues = [20.0]\n")).unwrap();
-    assert_eq!(kmh.cases[0].case, ms.cases[0].case);
+    assert_eq!(kmh.cases[0].model().unwrap(), ms.cases[0].model().unwrap());
 }
 
 #[test]
@@ -84,7 +84,7 @@ values = [20, 30, 40]
         names,
         ["a speed_ms=20", "a speed_ms=30", "a speed_ms=40", "b speed_ms=20", "b speed_ms=30", "b speed_ms=40"]
     );
-    assert_eq!(s.cases[4].case.irregularities.voids[0].length_m, 0.5);
+    assert_eq!(s.cases[4].model().unwrap().irregularities.voids[0].length_m, 0.5);
     assert_eq!(s.cases[4].values[1], Some(AxisValue::Number(0.5)));
     assert_eq!(s.cases[1].values[1], None);
 }
@@ -125,4 +125,26 @@ fn bad_studies_are_refused_with_file_line_and_key() {
         e.contains("grid.toml:5:8") && e.contains("1 of 2 cases: 1]") && e.contains("vehicle.car_body_mass_kg = -1"),
         "{e}"
     );
+}
+
+/// A study keeps no model (`study::case`): each case's is built again when it runs. Built
+/// again, it must be the model the expansion checked and took the case's facts from, bit
+/// for bit (the facts hold the fingerprint of the model's JSON).
+#[test]
+fn every_shipped_case_builds_again_to_the_model_its_facts_came_from() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let s = Study::load(&path).unwrap();
+        for c in &s.cases {
+            let model = c.model().unwrap();
+            assert_eq!(vtb::study::CaseFacts::of(&model), c.facts, "{}: case {}", path.display(), c.name);
+        }
+        checked += s.cases.len();
+    }
+    assert!(checked > 1000, "{checked} cases");
 }

@@ -154,8 +154,9 @@ values = ["damped_newmark", "wilson_theta"]
 "#;
     let study = vtb::study::Study::from_text(std::path::Path::new("trains.toml"), text).unwrap();
     assert_eq!(study.cases.len(), 4);
-    assert_eq!(study.cases[3].case.train.count, 3);
-    assert_eq!(study.cases[3].case.run.integrator, Integrator::WilsonTheta { theta: 1.4 });
+    let fourth = study.cases[3].model().unwrap();
+    assert_eq!(fourth.train.count, 3);
+    assert_eq!(fourth.run.integrator, Integrator::WilsonTheta { theta: 1.4 });
     let options = vtb::run::runner::RunOptions { threads: 2, ..Default::default() };
     let outcomes = vtb::run::runner::run_cases(&study.cases, options).unwrap().outcomes;
     let table = vtb::report::table::PeakTable::from_outcomes(&study, &study.cases, &outcomes);
@@ -196,12 +197,13 @@ name = "A4"
 "#;
     let study = vtb::study::Study::from_text(std::path::Path::new("hslm.toml"), text).unwrap();
     for (c, train) in study.cases.iter().zip([Hslm::A1, Hslm::A4]) {
-        let vehicles = c.case.train.vehicles(&c.case.vehicle);
+        let c_model = c.model().unwrap();
+        let vehicles = c_model.train.vehicles(&c_model.vehicle);
         let [Vehicle::MovingForces(f)] = &vehicles[..] else { panic!("{vehicles:?}") };
         assert_eq!(f.positions_behind_front_m, train.axle_positions_m());
         assert!(f.loads_n.iter().all(|&p| p == train.axle_load_n()));
-        let prepared = vtb::solve::PreparedCase::new(&c.case).unwrap();
-        let (front, _) = c.case.front_wheel_travel_m(train.span_m());
+        let prepared = vtb::solve::PreparedCase::new(&c_model).unwrap();
+        let (front, _) = c_model.front_wheel_travel_m(train.span_m());
         let s = prepared.static_equilibrium(front).unwrap();
         let weight = f.loads_n.len() as f64 * train.axle_load_n();
         common::assert_close("contact forces = train weight", s.contact_n.iter().sum(), weight, 1e-9);
@@ -234,7 +236,7 @@ layout.right_embankment_m = 60.0
 train.axles = [{ position_m = 2.0, load_kn = 200.0 }, { position_m = 4.5, load_kn = 200.0 }, { position_m = 14.0, load_kn = 150.0 }]
 "#;
     let study = vtb::study::Study::from_text(std::path::Path::new("axles.toml"), text).unwrap();
-    let c = &study.cases[0].case;
+    let c = &study.cases[0].model().unwrap();
     let vehicles = c.train.vehicles(&c.vehicle);
     let [Vehicle::MovingForces(f)] = &vehicles[..] else { panic!("{vehicles:?}") };
     assert_eq!(f.positions_behind_front_m, [0.0, 2.5, 12.0]);
@@ -266,9 +268,11 @@ name = "forces"
 "run.vehicle_model" = "moving_forces"
 "#;
     let study = vtb::study::Study::from_text(std::path::Path::new("mf.toml"), text).unwrap();
-    let static_loads =
-        vtb::multibody::RigidVehicle::from_vehicle(&study.cases[0].case.vehicle).static_wheel_loads_n().unwrap();
-    let forces = vtb::solve::simulate_valid(&study.cases[1].case, &vtb::SimulationOptions::default()).unwrap().peaks;
+    let static_loads = vtb::multibody::RigidVehicle::from_vehicle(&study.cases[0].model().unwrap().vehicle)
+        .static_wheel_loads_n()
+        .unwrap();
+    let forces =
+        vtb::solve::simulate_valid(&study.cases[1].model().unwrap(), &vtb::SimulationOptions::default()).unwrap().peaks;
     for (j, e) in forces.contact.iter().enumerate() {
         common::assert_close("contact max = static load", e.max, static_loads[j], 1e-12);
         common::assert_close("contact min = static load", e.min, static_loads[j], 1e-12);

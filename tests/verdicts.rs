@@ -239,7 +239,8 @@ fn every_integrator_form_the_docs_show_loads_from_base() {
     let load = |line: &str| {
         let text = format!("[base]\npreset = \"paper\"\n{line}\n");
         vtb::study::Study::from_text(Path::new("forms.toml"), &text).unwrap_or_else(|e| panic!("{line}: {e}")).cases[0]
-            .case
+            .model()
+            .unwrap()
             .run
             .integrator
     };

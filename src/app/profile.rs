@@ -20,7 +20,8 @@ pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<Ex
         let hint = crate::study::source::did_you_mean(which, study.cases.iter().map(|c| c.name.as_str()));
         bail!("{}: no case `{which}`{hint}", path.display());
     };
-    let case = c.case.case();
+    let model = c.model().map_err(anyhow::Error::msg)?;
+    let case = model.case();
     let wheelbase_m = crate::multibody::RigidVehicle::from_case(case).wheelbase_m();
     let (start, _) = case.front_wheel_travel_m(wheelbase_m);
     let h = case.run.element_length_m;

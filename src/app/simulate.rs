@@ -32,7 +32,8 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     }
     let mut results = vec![];
     for (c, stem) in chosen.iter().zip(&stems) {
-        let r = match simulate_valid(&c.case, &SimulationOptions { record_histories: true, ..Default::default() }) {
+        let model = c.model().map_err(anyhow::Error::msg)?;
+        let r = match simulate_valid(&model, &SimulationOptions { record_histories: true, ..Default::default() }) {
             Ok(r) => r,
             // A case that fails to solve is a failed case (1), not bad input.
             Err(CaseError::Solve(e)) => {

@@ -46,7 +46,7 @@ pub fn history_columns(h: &Histories) -> Vec<(String, &[f64])> {
 pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) -> String {
     let Some(first) = cases.first() else { return String::new() };
     let mut parts: Vec<String> = vec![];
-    let speeds: Vec<f64> = cases.iter().map(|c| c.case.run.speed_m_per_s).collect();
+    let speeds: Vec<f64> = cases.iter().map(|c| c.facts.speed_m_per_s).collect();
     if speeds.iter().all(|v| *v == speeds[0]) {
         parts.push(format!(
             "{} m/s ({} km/h)",
@@ -63,11 +63,11 @@ pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) 
             parts.push(format!("{name} = {}", v.as_ref().map_or(String::new(), |v| v.to_string())));
         }
     }
-    let rail: Vec<f64> = cases.iter().map(|c| c.case.rail_point_m()).collect();
+    let rail: Vec<f64> = cases.iter().map(|c| c.facts.rail_point_m).collect();
     if rail.iter().all(|v| *v == rail[0]) {
         parts.push(format!("rail observed at x = {} m", super::number::plain(rail[0], 4)));
     }
-    let bridge: Vec<Option<f64>> = cases.iter().map(|c| c.case.bridge_point_m()).collect();
+    let bridge: Vec<Option<f64>> = cases.iter().map(|c| c.facts.bridge_point_m).collect();
     if let Some(b) = bridge[0]
         && bridge.iter().all(|v| *v == bridge[0])
     {

@@ -58,12 +58,13 @@ fn worst(values: &[Option<f64>], rows: &[usize]) -> Option<(usize, f64)> {
 /// The chapter, if the study runs HSLM trains (`None` otherwise). `cases` are the
 /// table's rows in order.
 pub fn en1991_section(study: &Study, cases: &[StudyCase], table: &PeakTable) -> Option<String> {
-    let trains: Vec<Option<Hslm>> = cases.iter().map(|c| c.case.train.hslm).collect();
-    let first = cases.iter().find(|c| c.case.train.hslm.is_some())?.case.case();
+    let trains: Vec<Option<Hslm>> = cases.iter().map(|c| c.facts.hslm).collect();
+    let first = cases.iter().find(|c| c.facts.hslm.is_some())?.model().ok()?;
+    let first = first.case();
     let mut s = String::from("\n## EN 1991-2 dynamic analysis\n\n");
     s.push_str(&bridge_paragraph(first));
     s.push_str(&figure_6_9(study, cases, first));
-    let speed = |r: usize| cases[r].case.run.speed_m_per_s * 3.6;
+    let speed = |r: usize| cases[r].facts.speed_m_per_s * 3.6;
     let mut present: Vec<Hslm> = trains.iter().flatten().copied().collect();
     present.sort_by_key(|h| *h as usize);
     present.dedup();
@@ -166,7 +167,7 @@ fn figure_6_9(study: &Study, cases: &[StudyCase], case: &Case) -> String {
     let (v, source) = match line_kmh {
         Some(v) => (v, "the line speed of the `en1991` speed axis"),
         None => (
-            cases.iter().map(|c| c.case.run.speed_m_per_s * 3.6).fold(0.0, f64::max) / 1.2,
+            cases.iter().map(|c| c.facts.speed_m_per_s * 3.6).fold(0.0, f64::max) / 1.2,
             "the highest speed of the study / 1.2 (no `en1991` speed axis)",
         ),
     };

@@ -43,7 +43,7 @@ pub struct CaseRow {
 impl CaseRow {
     /// The row of `case`'s `outcome`.
     pub fn of(case: &StudyCase, outcome: &CaseOutcome) -> Self {
-        let dt = case.case.run_time_step_s();
+        let dt = case.facts.time_step_s;
         let (outcome_words, numbers, n_points, n_vehicles, contact_lost) = match &outcome.result {
             Ok(p) => (
                 Ok(p.contact_loss_note().map(String::into_boxed_str)),

@@ -24,9 +24,9 @@ pub struct SummaryHeader<'a> {
 }
 
 /// How `cases` start, in words.
-pub fn initial_state_words(cases: &[&crate::model::Case]) -> String {
+pub fn initial_state_words(cases: &[crate::study::StudyCase]) -> String {
     use crate::model::settings::InitialState;
-    let rest = cases.iter().filter(|c| c.run.initial_state == InitialState::Rest).count();
+    let rest = cases.iter().filter(|c| c.facts.initial_state == InitialState::Rest).count();
     let equilibrium = "from the static equilibrium of the vehicle standing on the track (no start-up transient)";
     let at_rest = "at rest in the unloaded position, the wheel loads applied at once (run.initial_state = \"rest\")";
     match rest {
@@ -37,15 +37,13 @@ pub fn initial_state_words(cases: &[&crate::model::Case]) -> String {
 }
 
 /// The peak windows of `cases` in words: one sentence if all cases share it.
-pub fn peak_window_words(cases: &[&crate::model::Case]) -> String {
+pub fn peak_window_words(cases: &[crate::study::StudyCase]) -> String {
     use crate::model::observation::PeakWindow;
     let mut kinds: Vec<(PeakWindow, u64)> = cases
         .iter()
         .map(|c| {
-            (
-                c.observation.peak_window,
-                if c.observation.peak_window == PeakWindow::Passage { c.observation.approach_m.to_bits() } else { 0 },
-            )
+            let window = c.facts.peak_window;
+            (window, if window == PeakWindow::Passage { c.facts.approach_m.to_bits() } else { 0 })
         })
         .collect();
     kinds.sort_by_key(|(w, a)| (w.name(), *a));

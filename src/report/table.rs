@@ -81,7 +81,7 @@ impl PeakTable {
             .map(|c| match row_of(c) {
                 Some(r) if r.ran() => {
                     let mut texts: Vec<String> = r.contact_loss_note().map(str::to_string).into_iter().collect();
-                    texts.extend(c.case.warnings().iter().map(|w| w.to_string()).filter(|w| !study_wide.contains(w)));
+                    texts.extend(c.facts.warnings.iter().map(|w| w.to_string()).filter(|w| !study_wide.contains(w)));
                     (Some(STATUS_OK.to_string()), Some(texts.join("; ")))
                 }
                 Some(r) => (Some(STATUS_FAILED.to_string()), r.error().map(str::to_string)),
@@ -186,7 +186,7 @@ fn parameter_columns(study: &Study, cases: &[StudyCase]) -> Vec<(String, ColumnD
 /// The bridge's n0 and n3 (`bridge_n0_hz`, `bridge_n3_hz`) in each row when they differ
 /// between the cases (a span parameter on an axis); otherwise the manifest holds them.
 fn frequency_columns(cases: &[StudyCase]) -> Vec<(String, ColumnData)> {
-    let f: Vec<_> = cases.iter().map(|c| crate::solve::deck_band::bridge_frequencies_hz(c.case.case())).collect();
+    let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
     if f.windows(2).all(|w| w[0] == w[1]) {
         return vec![];
     }
@@ -202,7 +202,7 @@ pub const BRIDGE_N3: &str = "bridge_n3_hz";
 
 /// The bridge frequencies all `cases` share, if they share them.
 pub fn shared_bridge_frequencies(cases: &[StudyCase]) -> Option<crate::solve::deck_band::BridgeFrequencies> {
-    let f: Vec<_> = cases.iter().map(|c| crate::solve::deck_band::bridge_frequencies_hz(c.case.case())).collect();
+    let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
     if f.windows(2).all(|w| w[0] == w[1]) { f.first().copied().flatten() } else { None }
 }
 

@@ -43,7 +43,7 @@ pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<W
     let shared = study_wide;
     let mut notes: Vec<WarningNote> = vec![];
     for c in cases {
-        for w in c.case.warnings() {
+        for w in &c.facts.warnings {
             match notes.iter_mut().find(|n| n.kind == w.kind()) {
                 Some(n) => n.cases += 1,
                 None => {
@@ -65,12 +65,12 @@ pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<W
 /// The warning texts that every one of `cases` has, word for word.
 pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
     let Some((first, rest)) = cases.split_first() else { return HashSet::new() };
-    let mut shared: HashSet<String> = first.case.warnings().iter().map(|w| w.to_string()).collect();
+    let mut shared: HashSet<String> = first.facts.warnings.iter().map(|w| w.to_string()).collect();
     for c in rest {
         if shared.is_empty() {
             break;
         }
-        let mine: HashSet<String> = c.case.warnings().iter().map(|w| w.to_string()).collect();
+        let mine: HashSet<String> = c.facts.warnings.iter().map(|w| w.to_string()).collect();
         shared.retain(|t| mine.contains(t));
     }
     shared

@@ -58,9 +58,8 @@ pub fn write_results(
     let stats = super::stats::statistics_table(&table, &study.columns);
     let mut violations = check_bounds(&table, study.bounds());
     violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
-    let models: Vec<&crate::model::Case> = cases.iter().map(|c| c.case.case()).collect();
-    let peak_window = summary::peak_window_words(&models);
-    let initial_state = summary::initial_state_words(&models);
+    let peak_window = summary::peak_window_words(cases);
+    let initial_state = summary::initial_state_words(cases);
     // Tension under rigid contact leaves the model; a wheel off the rail under a law that
     // lets go is within it.
     let lost: std::collections::HashSet<usize> = rows.iter().filter(|r| r.contact_lost).map(|r| r.index).collect();
@@ -79,11 +78,8 @@ pub fn write_results(
         shard: facts.shard,
     };
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
-    let paper_rows: Vec<(usize, [f64; 7])> = cases
-        .iter()
-        .enumerate()
-        .filter_map(|(row, c)| crate::model::preset::paper_table1_values(c.case.case()).map(|v| (row, v)))
-        .collect();
+    let paper_rows: Vec<(usize, [f64; 7])> =
+        cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1.map(|v| (row, v))).collect();
     summary_text.push_str(&summary::paper_section(&table, &paper_rows));
     summary_text.push_str(&summary::warnings_section(&warnings));
     if let Some(en) = super::en1991::en1991_section(study, cases, &table) {

@@ -10,7 +10,7 @@
 
 use super::journal::Journal;
 use crate::response::{CaseOutcome, CasePeaks};
-use crate::solve::{BatchKey, SimulationOptions, simulate_batch};
+use crate::solve::{SimulationOptions, ValidCase, simulate_batch};
 use crate::study::StudyCase;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -68,11 +68,21 @@ pub fn run_cases_into(
     };
     let batches = plan_batches(cases, max);
     let solve = |group: &[&StudyCase]| -> Vec<Result<CasePeaks, String>> {
-        let valid: Vec<_> = group.iter().map(|c| &c.case).collect();
-        simulate_batch(&valid, &SimulationOptions::default())
-            .into_iter()
-            .map(|r| r.map(|o| o.peaks).map_err(|e| e.to_string()))
-            .collect()
+        // Each model built again as its batch starts: the study keeps none (`study::case`).
+        let models: Vec<Result<ValidCase, String>> = group.iter().map(|c| c.model()).collect();
+        let run = |valid: &[&ValidCase]| -> Vec<Result<CasePeaks, String>> {
+            simulate_batch(valid, &SimulationOptions::default())
+                .into_iter()
+                .map(|r| r.map(|o| o.peaks).map_err(|e| e.to_string()))
+                .collect()
+        };
+        match models.iter().map(Result::as_ref).collect::<Result<Vec<&ValidCase>, _>>() {
+            Ok(valid) => run(&valid),
+            // A model that no longer builds fails its case alone.
+            Err(_) => {
+                models.iter().map(|m| m.as_ref().map_err(Clone::clone).and_then(|v| run(&[v]).remove(0))).collect()
+            }
+        }
     };
     run_batches_into(cases, &batches, options, solve, finished)
 }
@@ -110,7 +120,7 @@ pub fn plan_batches(cases: &[StudyCase], max: usize) -> Vec<Vec<usize>> {
     // keys themselves and runs cases that differ one by one.
     let mut by_key: HashMap<u64, usize> = HashMap::new();
     for (i, c) in cases.iter().enumerate() {
-        match (max > 1).then(|| BatchKey::of(c.case.case()).map(|k| k.digest())).flatten() {
+        match (max > 1).then_some(c.facts.batch_key).flatten() {
             Some(key) => match by_key.get(&key) {
                 Some(&g) => groups[g].push(i),
                 None => {

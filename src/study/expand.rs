@@ -17,6 +17,7 @@ use crate::solve::ValidCase;
 use serde_json::Value;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
+use std::sync::Arc;
 
 /// Most distinct reasons for invalid cases listed; the rest are counted.
 const MAX_REASONS: usize = 20;
@@ -53,8 +54,8 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     if !report.problems.is_empty() {
         return None;
     }
-    let base = base?;
-    let cases = build_cases(&base, &file, &columns, &entries, &axes, grid, report);
+    let grid_of = Arc::new(Grid { base: base?, entries, axes, en_integrator: !study_sets_integrator(&file) });
+    let cases = build_cases(&grid_of, &file, &columns, grid, report);
     super::check_bounds_can_be_met(&file, &cases, report);
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
@@ -257,43 +258,92 @@ fn grid_point(sets: &[Assignment], axes: &[(String, Vec<AxisValue>)], flat: usiz
     assignments
 }
 
+/// The study's base, explicit cases and axes: what every case's model is built from.
+pub(super) struct Grid {
+    base: Case,
+    entries: Vec<Entry>,
+    axes: Vec<(String, Vec<AxisValue>)>,
+    /// HSLM cases get [`EN_INTEGRATOR`] (the study names no integrator).
+    en_integrator: bool,
+}
+
+impl std::fmt::Debug for Grid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Grid {{ {} entries, {} axes }}", self.entries.len(), self.axes.len())
+    }
+}
+
+/// Why a grid point's model cannot be built: the apply error's message and study keys,
+/// or the model error.
+enum BuildError {
+    Apply(params::ApplyError),
+    Model(crate::model::ModelError),
+}
+
+impl Grid {
+    /// Cases per explicit case: the product of the axes' lengths.
+    fn per_entry(&self) -> usize {
+        self.axes.iter().map(|(_, v)| v.len()).product()
+    }
+
+    /// The assignments of case `flat` of explicit case `entry`.
+    fn assignments(&self, entry: usize, flat: usize) -> Vec<Assignment> {
+        grid_point(&self.entries[entry].1, &self.axes, flat)
+    }
+
+    /// The checked model of `assignments` (of this grid).
+    fn build_from(&self, assignments: &[Assignment]) -> Result<ValidCase, BuildError> {
+        let typed: Vec<(Param, AxisValue)> = assignments.iter().map(|a| (a.param.clone(), a.value.clone())).collect();
+        let mut c = params::apply(&self.base, &typed).map_err(BuildError::Apply)?;
+        if self.en_integrator && c.train.hslm.is_some() {
+            c.run.integrator = EN_INTEGRATOR;
+        }
+        ValidCase::new(c).map_err(BuildError::Model)
+    }
+
+    /// The checked model of case `flat` of explicit case `entry`, as the expansion built
+    /// it; the reason if it cannot be built.
+    pub(super) fn build(&self, entry: usize, flat: usize) -> Result<ValidCase, (String, Vec<String>)> {
+        self.build_from(&self.assignments(entry, flat)).map_err(|e| match e {
+            BuildError::Apply(e) => (e.message, e.keys),
+            BuildError::Model(e) => (e.to_string(), vec![]),
+        })
+    }
+}
+
 /// Every case of the grid, built and checked; the refused ones reported.
 fn build_cases(
-    base: &Case,
+    grid: &Arc<Grid>,
     file: &StudyFile,
     columns: &[String],
-    entries: &[Entry],
-    axes: &[(String, Vec<AxisValue>)],
-    grid: usize,
+    n_cases: usize,
     report: &mut Report,
 ) -> Vec<StudyCase> {
-    let mut cases = Vec::with_capacity(grid);
+    let mut cases = Vec::with_capacity(n_cases);
     let mut refused = Refusals::default();
-    let per_entry: usize = axes.iter().map(|(_, v)| v.len()).product();
-    for (entry_name, sets) in entries {
+    let per_entry = grid.per_entry();
+    for (e, (entry_name, sets)) in grid.entries.iter().enumerate() {
         for flat in 0..per_entry {
             let index = cases.len() + refused.count;
-            let assignments = grid_point(sets, axes, flat);
+            let assignments = grid.assignments(e, flat);
             let name = grid_case_name(entry_name, &assignments[sets.len()..]);
-            let typed: Vec<(Param, AxisValue)> =
-                assignments.iter().map(|a| (a.param.clone(), a.value.clone())).collect();
-            let en_integrator = !study_sets_integrator(file);
-            let built = params::apply(base, &typed).map_err(|e| (e.message, e.keys)).and_then(|mut c| {
-                if en_integrator && c.train.hslm.is_some() {
-                    c.run.integrator = EN_INTEGRATOR;
-                }
-                ValidCase::new(c).map_err(|e| (e.to_string(), culprit_of(&e, &assignments, report, file)))
-            });
-            match built {
-                Ok(case) => {
+            match grid.build_from(&assignments) {
+                Ok(valid) => {
                     let values = columns
                         .iter()
                         .map(|c| assignments.iter().find(|a| a.key == *c).map(|a| a.value.clone()))
                         .collect();
-                    cases.push(StudyCase { index, name, values, case });
+                    cases.push(StudyCase::new(index, name, values, &valid, grid, (e, flat)));
                 }
-                Err((message, keys)) => {
+                Err(error) => {
                     // An apply error names its study keys; a model error its parameters.
+                    let (message, keys) = match error {
+                        BuildError::Apply(e) => (e.message, e.keys),
+                        BuildError::Model(e) => {
+                            let keys = culprit_of(&e, &assignments, report, file);
+                            (e.to_string(), keys)
+                        }
+                    };
                     let culprit = keys.into_iter().next();
                     refused.add(message, culprit, index);
                 }

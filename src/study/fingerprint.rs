@@ -18,8 +18,7 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// Fingerprint of what a case computes: its model and the vtb version that computes it.
 pub fn case_fingerprint(case: &StudyCase) -> String {
-    let model = serde_json::to_string(case.case.case()).unwrap_or_default();
-    format!("{:016x}", fnv1a(format!("vtb {}\n{model}", env!("CARGO_PKG_VERSION")).as_bytes()))
+    format!("{:016x}", case.facts.fingerprint)
 }
 
 /// Fingerprint of the expanded study: its parameter columns and, per case in order, its

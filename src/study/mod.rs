@@ -4,6 +4,7 @@
 //! order; then the axes in file order, the last axis varying fastest, as nested loops.
 
 mod base;
+mod case;
 mod en_speeds;
 mod error;
 mod expand;
@@ -15,11 +16,11 @@ mod report;
 pub mod source;
 mod values;
 
+pub use case::{CaseFacts, StudyCase};
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};
 
-use crate::solve::ValidCase;
 use report::{Report, check_structure};
 use source::{SourceMap, Step};
 use std::path::{Path, PathBuf};
@@ -29,19 +30,6 @@ pub const MAX_CASES: usize = 100_000;
 
 /// Largest study file read (bytes): a study of many cases is a few axes, not a long file.
 pub const MAX_STUDY_BYTES: u64 = 16 << 20;
-
-/// One case of a study, ready to run.
-#[derive(Debug, Clone)]
-pub struct StudyCase {
-    /// Position in the expansion order.
-    pub index: usize,
-    /// The explicit case's name, or the index.
-    pub name: String,
-    /// One value per study column (`None` where this case does not set it).
-    pub values: Vec<Option<AxisValue>>,
-    /// The case's model, checked, with its warnings.
-    pub case: ValidCase,
-}
 
 /// A loaded, expanded and validated study.
 #[derive(Debug, Clone)]
@@ -186,7 +174,7 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
         let mut why = None;
         let missing: Vec<&str> = cases
             .iter()
-            .filter(|c| match col.needs.check(&c.case) {
+            .filter(|c| match c.facts.meets(col.needs) {
                 Ok(()) => false,
                 Err(w) => {
                     why.get_or_insert(w);

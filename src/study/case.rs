@@ -1,0 +1,138 @@
+//! One case of an expanded study: its name and values, what the report reads of its
+//! model ([`CaseFacts`]), and how to build that model again.
+//!
+//! A model is about 1 KB; a study at the 100,000-case limit held every one of them,
+//! 100 MB, for the whole run. The expansion now builds each model, checks it, keeps its
+//! facts and drops it; the runner builds it again from the study's base and the case's
+//! grid point when the case runs (about 50 µs against milliseconds of simulation), by the
+//! same code and so to the same bits.
+
+use super::expand::Grid;
+use super::params::AxisValue;
+use crate::model::hslm::Hslm;
+use crate::model::observation::PeakWindow;
+use crate::model::settings::InitialState;
+use crate::response::columns::Needs;
+use crate::solve::checks::Warning;
+use crate::solve::deck_band::BridgeFrequencies;
+use crate::solve::{BatchKey, ValidCase};
+use std::sync::Arc;
+
+/// One case of a study, ready to run.
+#[derive(Debug, Clone)]
+pub struct StudyCase {
+    /// Position in the expansion order.
+    pub index: usize,
+    /// The explicit case's name, or the index.
+    pub name: String,
+    /// One value per study column (`None` where this case does not set it).
+    pub values: Vec<Option<AxisValue>>,
+    /// What the tables, charts and summary read of the case's model.
+    pub facts: CaseFacts,
+    /// The study's grid and this case's point in it: the model, built again on demand.
+    recipe: Recipe,
+}
+
+#[derive(Debug, Clone)]
+struct Recipe {
+    grid: Arc<Grid>,
+    /// The explicit case (or the one nameless entry) and the case's position in the
+    /// grid of its axes.
+    entry: usize,
+    flat: usize,
+}
+
+/// What the report reads of a case's model, kept for every case of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseFacts {
+    pub speed_m_per_s: f64,
+    /// The run's time step (s).
+    pub time_step_s: f64,
+    /// Where the rail's signals are observed (m along the track).
+    pub rail_point_m: f64,
+    /// Where the bridge's signals are observed, if there is a bridge.
+    pub bridge_point_m: Option<f64>,
+    /// The bending frequencies of the beam under the bridge point.
+    pub bridge_frequencies: Option<BridgeFrequencies>,
+    pub hslm: Option<Hslm>,
+    pub peak_window: PeakWindow,
+    /// `observation.approach_m` (m).
+    pub approach_m: f64,
+    pub initial_state: InitialState,
+    /// The paper's Table 1 row (`model::preset::paper_table1_values`), if the model is
+    /// the paper's preset unchanged.
+    pub paper_table1: Option<[f64; 7]>,
+    /// The checks' warnings.
+    pub warnings: Vec<Warning>,
+    /// Which peak columns the model can give a value, by what it has ([`Needs`]).
+    lacks: [Option<&'static str>; 3],
+    /// FNV-1a of the model's JSON and vtb's version ([`super::fingerprint::case_fingerprint`]).
+    pub fingerprint: u64,
+    /// The digest of the case's [`BatchKey`]; `None` for a case that runs alone.
+    pub batch_key: Option<u64>,
+}
+
+/// The [`Needs`] a model may lack, in the order of [`CaseFacts::lacks`].
+const NEEDS: [Needs; 3] = [Needs::Bridge, Needs::CarBody, Needs::Track];
+
+impl CaseFacts {
+    /// The facts of a checked model.
+    pub fn of(valid: &ValidCase) -> Self {
+        let case = valid.case();
+        let model = serde_json::to_string(case).unwrap_or_default();
+        let fingerprint = super::fingerprint::fnv1a(format!("vtb {}\n{model}", env!("CARGO_PKG_VERSION")).as_bytes());
+        Self {
+            speed_m_per_s: case.run.speed_m_per_s,
+            time_step_s: valid.run_time_step_s(),
+            rail_point_m: case.rail_point_m(),
+            bridge_point_m: case.bridge_point_m(),
+            bridge_frequencies: crate::solve::deck_band::bridge_frequencies_hz(case),
+            hslm: case.train.hslm,
+            peak_window: case.observation.peak_window,
+            approach_m: case.observation.approach_m,
+            initial_state: case.run.initial_state,
+            paper_table1: crate::model::preset::paper_table1_values(case),
+            warnings: valid.warnings().to_vec(),
+            lacks: NEEDS.map(|n| n.check(case).err()),
+            fingerprint,
+            batch_key: BatchKey::of(case).map(|k| k.digest()),
+        }
+    }
+
+    /// Whether the model gives columns of `needs` a value; if not, why not.
+    pub fn meets(&self, needs: Needs) -> Result<(), &'static str> {
+        match NEEDS.iter().position(|n| *n == needs) {
+            Some(k) => self.lacks[k].map_or(Ok(()), Err),
+            None => Ok(()),
+        }
+    }
+}
+
+impl StudyCase {
+    pub(super) fn new(
+        index: usize,
+        name: String,
+        values: Vec<Option<AxisValue>>,
+        valid: &ValidCase,
+        grid: &Arc<Grid>,
+        (entry, flat): (usize, usize),
+    ) -> Self {
+        Self {
+            index,
+            name,
+            values,
+            facts: CaseFacts::of(valid),
+            recipe: Recipe { grid: Arc::clone(grid), entry, flat },
+        }
+    }
+
+    /// The case's model, checked: built again from the study's base and the case's
+    /// values as the study's expansion built it. It cannot fail where the expansion
+    /// passed; the error says so if it ever does.
+    pub fn model(&self) -> Result<ValidCase, String> {
+        let Recipe { grid, entry, flat } = &self.recipe;
+        grid.build(*entry, *flat).map_err(|(message, _)| {
+            format!("internal error: case {} no longer builds as the study was checked: {message}", self.name)
+        })
+    }
+}
