@@ -198,9 +198,14 @@ fn merge_reads_the_folders_a_library_caller_writes() {
             resumed_cases: Some(0),
             ..Default::default()
         };
-        let written =
-            write_results(&folder, &study, &cases, &vtb::report::rows::rows_of(&cases, &report.outcomes), &facts)
-                .unwrap();
+        let written = write_results(
+            &folder,
+            &study,
+            &cases,
+            vtb::report::rows::TableRows::filled_with(&study, &cases, &report.outcomes),
+            &facts,
+        )
+        .unwrap();
         assert_eq!(written.table.n_rows(), cases.len());
         parts.push(folder.root().display().to_string());
     }

@@ -4,7 +4,7 @@ use super::{
     EXIT_FAILED, EXIT_USAGE, UsageError, create_out_dir, lock_folder, report_verdict, study_warnings, write_results,
 };
 use crate::report::manifest::{Manifest, MergedPart};
-use crate::report::rows::CaseRow;
+use crate::report::rows::TableRows;
 use crate::report::write::TableFacts;
 use crate::report::{CaseRecord, StudyFolder};
 use crate::study::Study;
@@ -144,7 +144,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         return Ok(ExitCode::from(code));
     }
-    let rows: Vec<CaseRow> = study
+    let outcomes: Vec<crate::response::CaseOutcome> = study
         .cases
         .iter()
         .zip(&found)
@@ -153,7 +153,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             if r.fingerprint != case_fingerprint(c) {
                 bail!("{}: the record of case {} is of another model", parts[f[0].0].dir(), c.name);
             }
-            Ok(CaseRow::of(c, &r.outcome(c.index)))
+            Ok(r.outcome(c.index))
         })
         .collect::<Result<_>>()?;
 
@@ -185,7 +185,14 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
-    let verdict =
-        write_results(&folder, &study, &study.cases, &rows, &facts, args, lock_warning.into_iter().collect())?;
+    let verdict = write_results(
+        &folder,
+        &study,
+        &study.cases,
+        TableRows::filled_with(&study, &study.cases, &outcomes),
+        &facts,
+        args,
+        lock_warning.into_iter().collect(),
+    )?;
     report_verdict(verdict, args, facts.wall_s)
 }

@@ -16,7 +16,7 @@ mod slurm;
 use crate::cli::Command;
 use crate::cli::VerdictArgs;
 use crate::report::StudyFolder;
-use crate::report::rows::CaseRow;
+use crate::report::rows::TableRows;
 use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::warnings::{WarningNote, case_warnings, shared_warnings};
 use crate::report::write::{self, TableFacts};
@@ -86,7 +86,7 @@ fn write_results(
     folder: &StudyFolder,
     study: &Study,
     cases: &[StudyCase],
-    rows: &[CaseRow],
+    rows: TableRows,
     facts: &TableFacts,
     args: &VerdictArgs,
     extra_warnings: Vec<WarningNote>,

@@ -1,7 +1,7 @@
 //! `vtb run`: a study (or a shard of it) with its journal, resume and clean stop.
 
 use super::{EXIT_INTERRUPTED, EXIT_OK, create_out_dir, load, lock_folder, write_results};
-use crate::report::rows::CaseRow;
+use crate::report::rows::TableRows;
 use crate::report::write::TableFacts;
 use crate::report::{StudyFolder, atomic::discard, atomic::write_atomically, folder::FINISHED_FILES};
 use crate::run::{journal, runner};
@@ -107,15 +107,15 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
         .with_context(|| format!("cannot record progress in {}", folder.progress_dir().display()))?;
-    // The table's rows, as cases end: each outcome itself is dropped once its record is
-    // in the journal (at the case limit the outcomes would hold hundreds of MB).
-    let (rows, todo): (Vec<CaseRow>, Cow<[StudyCase]>) = if args.resume {
-        let (rows, todo) = resumed(&folder, &cases, &journal, args.verdict.quiet)?;
-        (rows, Cow::Owned(todo))
+    // The table, filled as cases end: each outcome itself is dropped once its record is in
+    // the journal (at the case limit the outcomes would hold hundreds of MB).
+    let mut rows = TableRows::new(&study, &cases);
+    let (resumed_cases, todo): (usize, Cow<[StudyCase]>) = if args.resume {
+        let (done, todo) = resumed(&folder, &cases, &journal, &mut rows, args.verdict.quiet)?;
+        (done, Cow::Owned(todo))
     } else {
-        (Vec::with_capacity(cases.len()), Cow::Borrowed(&cases[..]))
+        (0, Cow::Borrowed(&cases[..]))
     };
-    let resumed_cases = rows.len();
     let rows = Mutex::new(rows);
 
     let progress = !args.verdict.quiet && std::io::stderr().is_terminal();
@@ -129,8 +129,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         max_batch: max_batch_from_env()?,
     };
     let report = runner::run_cases_into(&todo, options, |i, outcome| {
-        let row = CaseRow::of(&todo[i], &outcome);
-        rows.lock().unwrap_or_else(|p| p.into_inner()).push(row);
+        rows.lock().unwrap_or_else(|p| p.into_inner()).add(&todo[i], &outcome);
     })?;
     let wall_s = t0.elapsed().as_secs_f64();
     if report.stopped {
@@ -152,8 +151,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         resumed_cases: Some(resumed_cases),
         merged_from: None,
     };
-    let mut rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
-    rows.sort_by_key(|r| r.index);
+    let rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
     // Every outcome exactly as computed, in the cases' order: the part a merge reads, and
     // what `--resume` on a finished run reuses. Copied from the journal, which holds
     // each case's record as it was written when the case ended.
@@ -191,7 +189,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         &folder,
         &study,
         &cases,
-        &rows,
+        rows,
         &facts,
         &args.verdict,
         journal_warning.into_iter().chain(lock_warning).collect(),
@@ -255,18 +253,19 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
     }
 }
 
-/// The rows of the cases an interrupted (or finished) run of the same models already
+/// Fills `rows` with the cases an interrupted (or finished) run of the same models already
 /// did, each recorded again in this run's `journal` (so that it holds every case of the
-/// table), and the cases left to run.
+/// table); how many they are, and the cases left to run.
 fn resumed(
     folder: &StudyFolder,
     cases: &[StudyCase],
     journal: &journal::Journal,
+    rows: &mut TableRows,
     quiet: bool,
-) -> Result<(Vec<CaseRow>, Vec<StudyCase>)> {
+) -> Result<(usize, Vec<StudyCase>)> {
     let (records, torn) = journal::read_records(folder, true)
         .with_context(|| format!("cannot read {}", folder.progress_dir().display()))?;
-    let (mut done, mut todo) = (vec![], vec![]);
+    let (mut done, mut todo) = (0, vec![]);
     for c in cases {
         match records.get(&crate::study::fingerprint::case_fingerprint(c)) {
             Some(r) => {
@@ -274,7 +273,8 @@ fn resumed(
                 journal
                     .record(c, &outcome)
                     .with_context(|| format!("cannot record case {} in {}", c.name, journal.path().display()))?;
-                done.push(CaseRow::of(c, &outcome));
+                rows.add(c, &outcome);
+                done += 1;
             }
             None => todo.push(c.clone()),
         }
@@ -285,7 +285,7 @@ fn resumed(
     eprintln!(
         "resuming {}: {} of {} cases already done, {} to run{}",
         folder.root().display(),
-        done.len(),
+        done,
         cases.len(),
         todo.len(),
         if torn > 0 {

@@ -9,7 +9,7 @@ use std::path::Path;
 /// Rows of a table turned into one polars frame at a time when it is written: the frame
 /// copies its rows (about 0.7 KB each), so a whole 100,000-case table would add 70 MB.
 /// Each such chunk is one row group of the Parquet file.
-pub const ROWS_PER_WRITE: usize = 16_384;
+pub const ROWS_PER_WRITE: usize = 4_096;
 
 /// The table as a polars frame.
 pub fn to_frame(table: &PeakTable) -> PolarsResult<DataFrame> {
@@ -190,11 +190,9 @@ mod tests {
         let csv = std::fs::read_to_string(dir.join("t.csv")).unwrap();
         assert_eq!(csv.lines().count(), n + 1, "one header, one line per row");
         assert_eq!(csv.lines().filter(|l| l.starts_with("case_index")).count(), 1);
-        // Row 16,386 (line 16,387) is in the second write, and has all its cells.
-        assert_eq!(
-            csv.lines().nth(ROWS_PER_WRITE + 3),
-            Some(format!("{0},c{0},{1:?}", ROWS_PER_WRITE + 2, (ROWS_PER_WRITE + 2) as f64 / 3.0)).as_deref()
-        );
+        // A row of the second write with all its cells (row r is line r + 1).
+        let r = (ROWS_PER_WRITE + 1..).find(|r| r % 5 != 0 && r % 7 != 3).unwrap();
+        assert_eq!(csv.lines().nth(r + 1), Some(format!("{r},c{r},{:?}", r as f64 / 3.0)).as_deref());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -7,9 +7,11 @@
 //! (`docs/benchmarks.md`, "Memory at the case limit").
 
 use super::number::round_time_s;
+use super::table::{ColumnData, PeakTable, STATUS_FAILED, STATUS_OK, WINDOW_END, WINDOW_START};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::response::{CaseOutcome, CasePeaks, Extremes};
-use crate::study::StudyCase;
+use crate::study::{Study, StudyCase};
+use std::collections::{HashMap, HashSet};
 
 /// Numbers per extra bridge point: displacement (mm), acceleration and EN-band
 /// acceleration (m/s²).
@@ -166,9 +168,159 @@ fn numbers_of(p: &CasePeaks, dt: f64) -> Box<[f64]> {
     numbers.into_boxed_slice()
 }
 
-/// The rows of `outcomes`, each with its case (matched by index) from `cases`; an outcome
-/// whose case is not among them is left out.
-pub fn rows_of(cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Vec<CaseRow> {
-    let by_index: std::collections::HashMap<usize, &StudyCase> = cases.iter().map(|c| (c.index, c)).collect();
-    outcomes.iter().filter_map(|o| by_index.get(&o.index).map(|c| CaseRow::of(c, o))).collect()
+/// The table of `cases` (of `study`) filled with `outcomes` ([`TableRows::filled_with`]).
+pub fn filled(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> FilledTable {
+    TableRows::filled_with(study, cases, outcomes).finish(study, cases)
+}
+
+/// A study's peak table filled a case at a time, as cases end, in any order: a run holds
+/// the table's own columns and no outcome ([`TableRows::finish`] makes the table).
+#[derive(Debug)]
+pub struct TableRows {
+    /// Each case's row, by case index.
+    row_of: HashMap<usize, usize>,
+    /// A warning every case of the study has is the study's: given once, in the summary
+    /// (computed over the whole study, so that a shard's rows are the study's rows).
+    study_wide: HashSet<String>,
+    /// Each peak column's values, then their times, then the window's start and end.
+    peaks: Vec<Vec<Option<f64>>>,
+    /// The [`PER_POINT`] columns of each extra bridge point, as many as the most any case has.
+    points: Vec<[Vec<Option<f64>>; PER_POINT]>,
+    /// The [`PER_VEHICLE`] columns of each vehicle, as many as the most any case has.
+    vehicles: Vec<[Vec<Option<f64>>; PER_VEHICLE]>,
+    /// `None` for a case not (yet) run.
+    status: Vec<Option<String>>,
+    message: Vec<Option<String>>,
+    /// Rows in which rigid contact did not hold.
+    contact_lost: Vec<bool>,
+    /// Sum of the cases' simulation times (s).
+    solver_time_s: f64,
+}
+
+/// A finished [`TableRows`].
+#[derive(Debug)]
+pub struct FilledTable {
+    pub table: PeakTable,
+    /// Indices of the cases in which a wheel lost contact under a law that does not let
+    /// go (the model's rigid contact no longer holds), in the cases' order.
+    pub contact_lost: Vec<usize>,
+    /// Sum of the cases' simulation times (s).
+    pub solver_time_s: f64,
+}
+
+impl TableRows {
+    /// An empty table of `cases` (of `study`).
+    pub fn new(study: &Study, cases: &[StudyCase]) -> Self {
+        let n = cases.len();
+        Self {
+            row_of: cases.iter().enumerate().map(|(r, c)| (c.index, r)).collect(),
+            study_wide: super::warnings::shared_warnings(&study.cases),
+            peaks: vec![vec![None; n]; points_at()],
+            points: vec![],
+            vehicles: vec![],
+            status: vec![None; n],
+            message: vec![None; n],
+            contact_lost: vec![false; n],
+            solver_time_s: 0.0,
+        }
+    }
+
+    /// The rows of `cases` (of `study`) filled with `outcomes`, each matched to its case
+    /// by index (an outcome whose case is not among them is left out).
+    pub fn filled_with(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
+        let by_index: HashMap<usize, &StudyCase> = cases.iter().map(|c| (c.index, c)).collect();
+        let mut rows = Self::new(study, cases);
+        for o in outcomes {
+            if let Some(c) = by_index.get(&o.index) {
+                rows.add(c, o);
+            }
+        }
+        rows
+    }
+
+    /// Fills the row of `case` from its `outcome` (a later outcome of one case replaces
+    /// an earlier one); a case not of this table is ignored.
+    pub fn add(&mut self, case: &StudyCase, outcome: &CaseOutcome) {
+        let Some(&r) = self.row_of.get(&case.index) else { return };
+        let row = CaseRow::of(case, outcome);
+        let n = self.status.len();
+        for (k, column) in self.peaks.iter_mut().enumerate() {
+            column[r] = row.cell(k);
+        }
+        while self.points.len() + 1 < row.n_points {
+            self.points.push(std::array::from_fn(|_| vec![None; n]));
+        }
+        for (k, columns) in self.points.iter_mut().enumerate() {
+            for (j, column) in columns.iter_mut().enumerate() {
+                column[r] = row.point(k + 1, j);
+            }
+        }
+        while self.vehicles.len() < row.n_vehicles {
+            self.vehicles.push(std::array::from_fn(|_| vec![None; n]));
+        }
+        for (k, columns) in self.vehicles.iter_mut().enumerate() {
+            for (j, column) in columns.iter_mut().enumerate() {
+                column[r] = row.vehicle(k, j);
+            }
+        }
+        let (status, message) = match (row.ran(), row.error()) {
+            (true, _) => {
+                let mut texts: Vec<String> = row.contact_loss_note().map(str::to_string).into_iter().collect();
+                texts
+                    .extend(case.facts.warnings.iter().map(|w| w.to_string()).filter(|w| !self.study_wide.contains(w)));
+                (STATUS_OK, texts.join("; "))
+            }
+            (false, error) => (STATUS_FAILED, error.unwrap_or_default().to_string()),
+        };
+        self.status[r] = Some(status.to_string());
+        self.message[r] = Some(message);
+        self.contact_lost[r] = row.contact_lost;
+        self.solver_time_s += row.solve_s;
+    }
+
+    /// The table of `cases` (of `study`, those [`TableRows::new`] was given), with the
+    /// rows filled so far: `case_index`, `case`, the parameter columns, the peak columns
+    /// (then one set per extra bridge point and per vehicle of a train), `status`,
+    /// `message`, the peak times. A case never filled is a failed row, "not run".
+    pub fn finish(self, study: &Study, cases: &[StudyCase]) -> FilledTable {
+        let mut columns = vec![
+            ("case_index".to_string(), ColumnData::Index(cases.iter().map(|c| c.index as u64).collect())),
+            ("case".to_string(), ColumnData::Text(cases.iter().map(|c| Some(c.name.clone())).collect())),
+        ];
+        columns.extend(super::table::parameter_columns(study, cases));
+        columns.extend(super::table::frequency_columns(cases));
+        let mut peaks = self.peaks.into_iter();
+        for col in PEAK_COLUMNS {
+            columns.push((col.name.to_string(), ColumnData::Number(peaks.next().unwrap_or_default())));
+        }
+        for (k, [disp, acc, acc_en]) in self.points.into_iter().enumerate() {
+            let k = k + 1;
+            columns.push((format!("bridge_p{k}_disp_mm"), ColumnData::Number(disp)));
+            columns.push((format!("bridge_p{k}_acc_ms2"), ColumnData::Number(acc)));
+            columns.push((format!("bridge_p{k}_acc_en_ms2"), ColumnData::Number(acc_en)));
+        }
+        // Per vehicle of a train of more than one.
+        if self.vehicles.len() > 1 {
+            for (k, [disp, acc, max, min]) in self.vehicles.into_iter().enumerate() {
+                columns.push((format!("vehicle{k}_car_body_disp_mm"), ColumnData::Number(disp)));
+                columns.push((format!("vehicle{k}_car_body_acc_ms2"), ColumnData::Number(acc)));
+                columns.push((format!("vehicle{k}_contact_max_kn"), ColumnData::Number(max)));
+                columns.push((format!("vehicle{k}_contact_min_kn"), ColumnData::Number(min)));
+            }
+        }
+        let not_run = |v: Option<String>, text: &str| Some(v.unwrap_or_else(|| text.to_string()));
+        let status = self.status.into_iter().map(|s| not_run(s, STATUS_FAILED)).collect();
+        let message = self.message.into_iter().map(|m| not_run(m, "not run")).collect();
+        columns.push(("status".into(), ColumnData::Text(status)));
+        columns.push(("message".into(), ColumnData::Text(message)));
+        // Times to the resolution of each case's time step, without float noise.
+        for col in PEAK_COLUMNS {
+            columns.push((format!("{}_t_s", col.name), ColumnData::Number(peaks.next().unwrap_or_default())));
+        }
+        columns.push((WINDOW_START.into(), ColumnData::Number(peaks.next().unwrap_or_default())));
+        columns.push((WINDOW_END.into(), ColumnData::Number(peaks.next().unwrap_or_default())));
+        let contact_lost =
+            cases.iter().zip(&self.contact_lost).filter(|(_, lost)| **lost).map(|(c, _)| c.index).collect();
+        FilledTable { table: PeakTable { columns }, contact_lost, solver_time_s: self.solver_time_s }
+    }
 }

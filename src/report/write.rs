@@ -5,7 +5,7 @@ use super::atomic::write_text;
 use super::bounds::{Violation, check_bounds};
 use super::folder::StudyFolder;
 use super::manifest::{Manifest, MergedPart};
-use super::rows::CaseRow;
+use super::rows::{FilledTable, TableRows};
 use super::table::PeakTable;
 use super::warnings::{WarningNote, case_warnings, contact_loss_warning, shared_warnings};
 use super::{parquet, summary};
@@ -44,25 +44,24 @@ pub struct Written {
     pub warnings: Vec<WarningNote>,
 }
 
-/// Writes the table of `cases` (of `study`) with their `rows` (one per case that ran or
-/// failed, in any order) into `folder`: the peak table, the summary (and its charts),
-/// the manifest.
+/// Writes the table of `cases` (of `study`), filled with their outcomes in `rows`, into
+/// `folder`: the peak table, the summary (and its charts), the manifest.
 pub fn write_results(
     folder: &StudyFolder,
     study: &Study,
     cases: &[StudyCase],
-    rows: &[CaseRow],
+    rows: TableRows,
     facts: &TableFacts,
 ) -> Result<Written> {
-    let table = PeakTable::from_rows(study, cases, rows);
+    let FilledTable { table, contact_lost, solver_time_s } = rows.finish(study, cases);
+    // Tension under rigid contact leaves the model; a wheel off the rail under a law that
+    // lets go is within it.
+    let lost: std::collections::HashSet<usize> = contact_lost.into_iter().collect();
     let stats = super::stats::statistics_table(&table, &study.columns);
     let mut violations = check_bounds(&table, study.bounds());
     violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
-    // Tension under rigid contact leaves the model; a wheel off the rail under a law that
-    // lets go is within it.
-    let lost: std::collections::HashSet<usize> = rows.iter().filter(|r| r.contact_lost).map(|r| r.index).collect();
     let contact_loss_cases: Vec<String> =
         cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.clone()).collect();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
@@ -122,7 +121,7 @@ pub fn write_results(
         peak_window,
         resumed_cases: facts.resumed_cases,
         shard: facts.shard.map(|(i, n)| format!("{i}/{n}")),
-        solver_time_s: rows.iter().map(|r| r.solve_s).sum::<f64>(),
+        solver_time_s,
         started_unix_s: facts.started_unix_s,
         study: study.text.clone(),
         study_cases: study.cases.len(),

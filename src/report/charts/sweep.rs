@@ -7,6 +7,7 @@ use super::super::render::{Band, Chart, Level, PeakMark, Series};
 use super::super::table::{ColumnData, PeakTable};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::study::Bound;
+use std::collections::{HashMap, HashSet};
 
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
     match table.column(column) {
@@ -108,13 +109,9 @@ pub const MAX_PARTS: usize = 24;
 
 /// Distinct values of `column`, in order of appearance.
 fn distinct(values: &[String]) -> Vec<&String> {
-    let mut seen: Vec<&String> = vec![];
-    for v in values {
-        if !seen.contains(&v) {
-            seen.push(v);
-        }
-    }
-    seen
+    // A set, not a scan of what was seen: a study's rows are up to 100,000.
+    let mut seen: HashSet<&String> = HashSet::new();
+    values.iter().filter(|v| seen.insert(v)).collect()
 }
 
 /// The charts of a study and the ones it could not draw, with why.
@@ -170,15 +167,10 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         let key = |r: usize, cols: &[&(&str, Vec<String>)]| -> Vec<String> {
             cols.iter().map(|(_, l)| l[r].clone()).collect()
         };
+        // The distinct keys of `rows`, in order of first appearance.
         let groups_of = |rows: &[usize], cols: &[&(&str, Vec<String>)]| -> Vec<Vec<String>> {
-            let mut keys: Vec<Vec<String>> = vec![];
-            for &r in rows {
-                let k = key(r, cols);
-                if !keys.contains(&k) {
-                    keys.push(k);
-                }
-            }
-            keys
+            let mut seen: HashSet<Vec<String>> = HashSet::new();
+            rows.iter().map(|&r| key(r, cols)).filter(|k| seen.insert(k.clone())).collect()
         };
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
         let all_cols: Vec<&(&str, Vec<String>)> = others.iter().collect();
@@ -220,9 +212,16 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
             if statistic_at.is_some() && per % 2 == 1 && per < lines.len() {
                 per += 1;
             }
-            for (p, chunk) in lines.chunks(per).enumerate() {
-                let mine: Vec<usize> = rows.iter().copied().filter(|&r| chunk.contains(&key(r, &line_cols))).collect();
-                parts.push((*v, p, n_parts, mine));
+            // Each row to the part of its line: line k is in part k / per.
+            let line_of: HashMap<&Vec<String>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
+            let mut mine: Vec<Vec<usize>> = vec![vec![]; lines.len().div_ceil(per)];
+            for &r in rows {
+                if let Some(&k) = line_of.get(&key(r, &line_cols)) {
+                    mine[k / per].push(r);
+                }
+            }
+            for (p, rows) in mine.into_iter().enumerate() {
+                parts.push((*v, p, n_parts, rows));
             }
         }
         if parts.len() > MAX_PARTS {
@@ -238,7 +237,8 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         let facet_name = facet.map(|k| others[k].0);
         for y in &ys {
             for (v, p, n_parts, rows) in &parts {
-                let part = table.rows_where(|r| rows.contains(&r));
+                // `rows` are in ascending order.
+                let part = table.rows_where(|r| rows.binary_search(&r).is_ok());
                 let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) else { continue };
                 let mut stem = format!("{y}_vs_{x}");
                 let mut context = vec![];
