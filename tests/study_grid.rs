@@ -29,7 +29,8 @@ values = [0.01, 0.02]
     assert_eq!(s.cases.len(), 12);
     assert_eq!(s.columns, ["irregularity", "speed_kmh", "layout.spans.0.damping_ratio"]);
     // Last axis fastest.
-    let row = |i: usize| s.cases[i].values.iter().map(|v| v.clone().unwrap().to_string()).collect::<Vec<_>>().join(" ");
+    let row =
+        |i: usize| s.cases[i].values().iter().map(|v| v.clone().unwrap().to_string()).collect::<Vec<_>>().join(" ");
     assert_eq!(row(0), "smooth 100 0.01");
     assert_eq!(row(1), "smooth 100 0.02");
     assert_eq!(row(2), "smooth 150 0.01");
@@ -49,7 +50,7 @@ values = [0.01, 0.02]
 #[test]
 fn ranges_are_built_by_index_and_keep_their_decimals() {
     let s = study(&format!("{BASE}[[axis]]\nname = \"dip_depth_mm\"\nrange = {{ start = 0.1, stop = 2.0, step = 0.1 }}\n[[axis]]\nname = \"irregularity\"\nvalues = [\"dip\"]\n")).unwrap();
-    let v: Vec<String> = s.cases.iter().map(|c| c.values[0].clone().unwrap().to_string()).collect();
+    let v: Vec<String> = s.cases.iter().map(|c| c.value(0).unwrap().to_string()).collect();
     assert_eq!(v.len(), 20);
     assert_eq!(v[6], "0.7");
     assert_eq!(v[19], "2");
@@ -85,8 +86,8 @@ values = [20, 30, 40]
         ["a speed_ms=20", "a speed_ms=30", "a speed_ms=40", "b speed_ms=20", "b speed_ms=30", "b speed_ms=40"]
     );
     assert_eq!(s.cases[4].model().unwrap().irregularities.voids[0].length_m, 0.5);
-    assert_eq!(s.cases[4].values[1], Some(AxisValue::Number(0.5)));
-    assert_eq!(s.cases[1].values[1], None);
+    assert_eq!(s.cases[4].value(1), Some(AxisValue::Number(0.5)));
+    assert_eq!(s.cases[1].value(1), None);
 }
 
 fn refusal(text: &str) -> String {

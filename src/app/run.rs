@@ -247,8 +247,12 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
         shard.map_or(String::new(), |(i, n)| format!(" (shard {i}/{n})"))
     );
     for c in cases {
-        let set: Vec<String> =
-            study.columns.iter().zip(&c.values).filter_map(|(n, v)| v.as_ref().map(|v| format!("{n} = {v}"))).collect();
+        let set: Vec<String> = study
+            .columns
+            .iter()
+            .zip(c.values())
+            .filter_map(|(n, v)| v.as_ref().map(|v| format!("{n} = {v}")))
+            .collect();
         println!("{:>6}  {}  {}", c.index, c.name, set.join(", "));
     }
 }

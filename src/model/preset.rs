@@ -144,7 +144,12 @@ pub const PAPER_TABLE1_COLUMNS: [&str; 7] = [
 /// The paper's Table 1 values for `case` when it is the paper's example of one of the
 /// four types exactly (the preset unchanged): those of [`PAPER_TABLE1_COLUMNS`].
 pub fn paper_table1_values(case: &Case) -> Option<[f64; 7]> {
-    PAPER_TABLE1.iter().find(|(kind, _)| paper_case(*kind) == *case).map(|(_, v)| *v)
+    paper_table1_row(case).map(|r| PAPER_TABLE1[r].1)
+}
+
+/// The row of [`PAPER_TABLE1`] whose example `case` is, exactly.
+pub fn paper_table1_row(case: &Case) -> Option<usize> {
+    PAPER_TABLE1.iter().position(|(kind, _)| paper_case(*kind) == *case)
 }
 
 /// The paper's example with the given irregularity type.

@@ -58,8 +58,8 @@ pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) 
         if name == "speed_ms" || name == "speed_kmh" {
             continue;
         }
-        let v = &first.values[k];
-        if v.is_some() && cases.iter().all(|c| c.values[k] == *v) {
+        let v = first.value(k);
+        if v.is_some() && cases.iter().all(|c| c.value(k) == v) {
             parts.push(format!("{name} = {}", v.as_ref().map_or(String::new(), |v| v.to_string())));
         }
     }

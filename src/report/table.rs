@@ -114,9 +114,9 @@ pub(super) fn parameter_columns(study: &Study, cases: &[StudyCase]) -> Vec<(Stri
         .iter()
         .enumerate()
         .map(|(k, name)| {
-            let values = cases.iter().map(|c| c.values[k].clone());
+            let values = cases.iter().map(|c| c.value(k));
             // Words for a named parameter of words, or a model path given words.
-            let words = cases.iter().any(|c| matches!(c.values[k], Some(AxisValue::Text(_))));
+            let words = cases.iter().any(|c| matches!(c.value(k), Some(AxisValue::Text(_))));
             let data = if Param::parse(name).is_text() || words {
                 ColumnData::Text(values.map(|v| v.map(|v| v.to_string())).collect())
             } else {

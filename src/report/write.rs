@@ -78,7 +78,7 @@ pub fn write_results(
     };
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
     let paper_rows: Vec<(usize, [f64; 7])> =
-        cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1.map(|v| (row, v))).collect();
+        cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1().map(|v| (row, v))).collect();
     summary_text.push_str(&summary::paper_section(&table, &paper_rows));
     summary_text.push_str(&summary::warnings_section(&warnings));
     if let Some(en) = super::en1991::en1991_section(study, cases, &table) {

@@ -41,16 +41,24 @@ pub enum Needs {
 impl Needs {
     /// Whether `case` gives the column a value; if not, why not.
     pub fn check(self, case: &crate::model::Case) -> Result<(), &'static str> {
+        let lacks = match self {
+            Needs::Nothing => false,
+            Needs::Bridge => case.layout.spans.is_empty(),
+            Needs::CarBody => !case.has_car_body(),
+            Needs::Track => !case.track.is_modelled(),
+        };
+        if lacks { Err(self.missing()) } else { Ok(()) }
+    }
+
+    /// Why a case that lacks what this needs gives the column no value.
+    pub fn missing(self) -> &'static str {
         match self {
-            Needs::Nothing => Ok(()),
-            Needs::Bridge if case.layout.spans.is_empty() => Err("the case has no bridge span (layout.spans is empty)"),
-            Needs::CarBody if !case.has_car_body() => Err(
-                "the case's vehicles are moving forces (or run.vehicle_model = \"moving_forces\"), without a car body",
-            ),
-            Needs::Track if !case.track.is_modelled() => {
-                Err("the case has no track (track.model = \"none\"): the loads act on the deck")
+            Needs::Nothing => "",
+            Needs::Bridge => "the case has no bridge span (layout.spans is empty)",
+            Needs::CarBody => {
+                "the case's vehicles are moving forces (or run.vehicle_model = \"moving_forces\"), without a car body"
             }
-            _ => Ok(()),
+            Needs::Track => "the case has no track (track.model = \"none\"): the loads act on the deck",
         }
     }
 }

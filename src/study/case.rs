@@ -25,8 +25,6 @@ pub struct StudyCase {
     pub index: usize,
     /// The explicit case's name, or the index.
     pub name: String,
-    /// One value per study column (`None` where this case does not set it).
-    pub values: Vec<Option<AxisValue>>,
     /// What the tables, charts and summary read of the case's model.
     pub facts: CaseFacts,
     /// The study's grid and this case's point in it: the model, built again on demand.
@@ -59,13 +57,14 @@ pub struct CaseFacts {
     /// `observation.approach_m` (m).
     pub approach_m: f64,
     pub initial_state: InitialState,
-    /// The paper's Table 1 row (`model::preset::paper_table1_values`), if the model is
-    /// the paper's preset unchanged.
-    pub paper_table1: Option<[f64; 7]>,
+    /// The row of `model::preset::PAPER_TABLE1` if the model is the paper's preset
+    /// unchanged ([`CaseFacts::paper_table1`]).
+    paper_table1_row: Option<u8>,
     /// The checks' warnings.
     pub warnings: Vec<Warning>,
-    /// Which peak columns the model can give a value, by what it has ([`Needs`]).
-    lacks: [Option<&'static str>; 3],
+    /// What the model lacks of [`NEEDS`], one bit each: the peak columns it cannot give
+    /// a value.
+    lacks: u8,
     /// FNV-1a of the model's JSON and vtb's version ([`super::fingerprint::case_fingerprint`]).
     pub fingerprint: u64,
     /// The digest of the case's [`BatchKey`]; `None` for a case that runs alone.
@@ -91,9 +90,9 @@ impl CaseFacts {
             peak_window: case.observation.peak_window,
             approach_m: case.observation.approach_m,
             initial_state: case.run.initial_state,
-            paper_table1: crate::model::preset::paper_table1_values(case),
+            paper_table1_row: crate::model::preset::paper_table1_row(case).and_then(|r| u8::try_from(r).ok()),
             warnings: valid.warnings().to_vec(),
-            lacks: NEEDS.map(|n| n.check(case).err()),
+            lacks: NEEDS.iter().enumerate().filter(|(_, n)| n.check(case).is_err()).map(|(k, _)| 1 << k).sum(),
             fingerprint,
             batch_key: BatchKey::of(case).map(|k| k.digest()),
         }
@@ -102,28 +101,31 @@ impl CaseFacts {
     /// Whether the model gives columns of `needs` a value; if not, why not.
     pub fn meets(&self, needs: Needs) -> Result<(), &'static str> {
         match NEEDS.iter().position(|n| *n == needs) {
-            Some(k) => self.lacks[k].map_or(Ok(()), Err),
-            None => Ok(()),
+            Some(k) if self.lacks & (1 << k) != 0 => Err(needs.missing()),
+            _ => Ok(()),
         }
+    }
+
+    /// The paper's Table 1 values, if the model is the paper's preset unchanged.
+    pub fn paper_table1(&self) -> Option<[f64; 7]> {
+        self.paper_table1_row.map(|r| crate::model::preset::PAPER_TABLE1[usize::from(r)].1)
     }
 }
 
 impl StudyCase {
-    pub(super) fn new(
-        index: usize,
-        name: String,
-        values: Vec<Option<AxisValue>>,
-        valid: &ValidCase,
-        grid: &Arc<Grid>,
-        (entry, flat): (usize, usize),
-    ) -> Self {
-        Self {
-            index,
-            name,
-            values,
-            facts: CaseFacts::of(valid),
-            recipe: Recipe { grid: Arc::clone(grid), entry, flat },
-        }
+    pub(super) fn new(index: usize, name: String, valid: &ValidCase, grid: &Arc<Grid>, at: (usize, usize)) -> Self {
+        let recipe = Recipe { grid: Arc::clone(grid), entry: at.0, flat: at.1 };
+        Self { index, name, facts: CaseFacts::of(valid), recipe }
+    }
+
+    /// The case's value of study column `k` (`None` where the case does not set it).
+    pub fn value(&self, k: usize) -> Option<AxisValue> {
+        self.recipe.grid.value(self.recipe.entry, self.recipe.flat, k)
+    }
+
+    /// One value per study column (`None` where this case does not set it).
+    pub fn values(&self) -> Vec<Option<AxisValue>> {
+        (0..self.recipe.grid.n_columns()).map(|k| self.value(k)).collect()
     }
 
     /// The case's model, checked: built again from the study's base and the case's

@@ -54,8 +54,9 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     if !report.problems.is_empty() {
         return None;
     }
-    let grid_of = Arc::new(Grid { base: base?, entries, axes, en_integrator: !study_sets_integrator(&file) });
-    let cases = build_cases(&grid_of, &file, &columns, grid, report);
+    let sources = columns.iter().map(|c| (c.clone(), axes.iter().position(|(n, _)| n == c))).collect();
+    let grid_of = Arc::new(Grid { base: base?, entries, axes, sources, en_integrator: !study_sets_integrator(&file) });
+    let cases = build_cases(&grid_of, &file, grid, report);
     super::check_bounds_can_be_met(&file, &cases, report);
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
@@ -263,6 +264,8 @@ pub(super) struct Grid {
     base: Case,
     entries: Vec<Entry>,
     axes: Vec<(String, Vec<AxisValue>)>,
+    /// Each study column's key, and the axis it is (`None`: the explicit cases set it).
+    sources: Vec<(String, Option<usize>)>,
     /// HSLM cases get [`EN_INTEGRATOR`] (the study names no integrator).
     en_integrator: bool,
 }
@@ -291,6 +294,25 @@ impl Grid {
         grid_point(&self.entries[entry].1, &self.axes, flat)
     }
 
+    /// The value of study column `column` in case `flat` of explicit case `entry`
+    /// (`None` where the case does not set it).
+    pub(super) fn value(&self, entry: usize, flat: usize, column: usize) -> Option<AxisValue> {
+        match &self.sources[column] {
+            (_, Some(a)) => {
+                // The axes after `a` vary faster.
+                let inner: usize = self.axes[a + 1..].iter().map(|(_, v)| v.len()).product();
+                let values = &self.axes[*a].1;
+                Some(values[(flat / inner) % values.len()].clone())
+            }
+            (key, None) => self.entries[entry].1.iter().find(|s| s.key == *key).map(|s| s.value.clone()),
+        }
+    }
+
+    /// The study's columns.
+    pub(super) fn n_columns(&self) -> usize {
+        self.sources.len()
+    }
+
     /// The checked model of `assignments` (of this grid).
     fn build_from(&self, assignments: &[Assignment]) -> Result<ValidCase, BuildError> {
         let typed: Vec<(Param, AxisValue)> = assignments.iter().map(|a| (a.param.clone(), a.value.clone())).collect();
@@ -312,13 +334,7 @@ impl Grid {
 }
 
 /// Every case of the grid, built and checked; the refused ones reported.
-fn build_cases(
-    grid: &Arc<Grid>,
-    file: &StudyFile,
-    columns: &[String],
-    n_cases: usize,
-    report: &mut Report,
-) -> Vec<StudyCase> {
+fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut Report) -> Vec<StudyCase> {
     let mut cases = Vec::with_capacity(n_cases);
     let mut refused = Refusals::default();
     let per_entry = grid.per_entry();
@@ -328,13 +344,7 @@ fn build_cases(
             let assignments = grid.assignments(e, flat);
             let name = grid_case_name(entry_name, &assignments[sets.len()..]);
             match grid.build_from(&assignments) {
-                Ok(valid) => {
-                    let values = columns
-                        .iter()
-                        .map(|c| assignments.iter().find(|a| a.key == *c).map(|a| a.value.clone()))
-                        .collect();
-                    cases.push(StudyCase::new(index, name, values, &valid, grid, (e, flat)));
-                }
+                Ok(valid) => cases.push(StudyCase::new(index, name, &valid, grid, (e, flat))),
                 Err(error) => {
                     // An apply error names its study keys; a model error its parameters.
                     let (message, keys) = match error {

@@ -26,7 +26,7 @@ pub fn case_fingerprint(case: &StudyCase) -> String {
 pub fn study_fingerprint(study: &Study) -> String {
     let mut text = format!("columns {:?}\n", study.columns);
     for c in &study.cases {
-        let values: Vec<String> = c.values.iter().map(|v| v.as_ref().map_or("-".into(), |v| v.to_string())).collect();
+        let values: Vec<String> = c.values().iter().map(|v| v.as_ref().map_or("-".into(), |v| v.to_string())).collect();
         text.push_str(&format!("{} {} {:?} {}\n", c.index, c.name, values, case_fingerprint(c)));
     }
     format!("{:016x}", fnv1a(text.as_bytes()))
