@@ -8,6 +8,7 @@ use super::super::table::{ColumnData, PeakTable};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::study::Bound;
 use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
 
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
     match table.column(column) {
@@ -21,13 +22,28 @@ fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> 
     }
 }
 
-fn labels(table: &PeakTable, column: &str) -> Result<Vec<String>, String> {
-    match table.column(column) {
-        Some(ColumnData::Text(v)) => Ok(v.iter().map(|s| s.clone().unwrap_or_else(|| "-".into())).collect()),
-        Some(ColumnData::Number(v)) => Ok(v.iter().map(|x| x.map_or("-".into(), |x| format!("{x}"))).collect()),
-        Some(ColumnData::Index(v)) => Ok(v.iter().map(|x| x.to_string()).collect()),
-        None => Err(format!("no column `{column}` to group by")),
-    }
+/// A row's value of a grouping column, as words. Rows of one value share one text: a
+/// study's rows are up to 100,000, its distinct values few.
+type Label = Rc<str>;
+
+fn labels(table: &PeakTable, column: &str) -> Result<Vec<Label>, String> {
+    let texts: Box<dyn Iterator<Item = String>> = match table.column(column) {
+        Some(ColumnData::Text(v)) => Box::new(v.iter().map(|s| s.clone().unwrap_or_else(|| "-".into()))),
+        Some(ColumnData::Number(v)) => Box::new(v.iter().map(|x| x.map_or("-".into(), |x| format!("{x}")))),
+        Some(ColumnData::Index(v)) => Box::new(v.iter().map(|x| x.to_string())),
+        None => return Err(format!("no column `{column}` to group by")),
+    };
+    let mut shared: HashSet<Label> = HashSet::new();
+    Ok(texts
+        .map(|t| match shared.get(t.as_str()) {
+            Some(l) => Rc::clone(l),
+            None => {
+                let l: Label = t.into();
+                shared.insert(Rc::clone(&l));
+                l
+            }
+        })
+        .collect())
 }
 
 /// A group's words in a legend or a subtitle: words alone, numbers as `name=value`
@@ -44,7 +60,7 @@ fn group_words(parts: &[(&str, &str, bool)]) -> String {
 /// columns (rows of failed cases left out), bounds on `y` as horizontal lines.
 pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bound]) -> Result<Chart, String> {
     let (xs, ys) = (numbers(table, x)?, numbers(table, y)?);
-    let groups: Vec<Vec<String>> = by.iter().map(|b| labels(table, b)).collect::<Result<_, _>>()?;
+    let groups: Vec<Vec<Label>> = by.iter().map(|b| labels(table, b)).collect::<Result<_, _>>()?;
     let words: Vec<bool> = by.iter().map(|b| matches!(table.column(b), Some(ColumnData::Text(_)))).collect();
     let mut series: Vec<Series> = vec![];
     for row in 0..table.n_rows() {
@@ -53,7 +69,7 @@ pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bo
             without_unit(&axis_title(y)).to_string()
         } else {
             let parts: Vec<(&str, &str, bool)> =
-                by.iter().zip(&groups).zip(&words).map(|((b, g), w)| (*b, g[row].as_str(), *w)).collect();
+                by.iter().zip(&groups).zip(&words).map(|((b, g), w)| (*b, &*g[row], *w)).collect();
             group_words(&parts)
         };
         match series.iter_mut().find(|s| s.label == label) {
@@ -108,9 +124,9 @@ pub const MAX_LINES: usize = 10;
 pub const MAX_PARTS: usize = 24;
 
 /// Distinct values of `column`, in order of appearance.
-fn distinct(values: &[String]) -> Vec<&String> {
+fn distinct(values: &[Label]) -> Vec<&Label> {
     // A set, not a scan of what was seen: a study's rows are up to 100,000.
-    let mut seen: HashSet<&String> = HashSet::new();
+    let mut seen: HashSet<&Label> = HashSet::new();
     values.iter().filter(|v| seen.insert(v)).collect()
 }
 
@@ -156,7 +172,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
             continue;
         }
         // The other parameters that vary, with their values per row.
-        let mut others: Vec<(&str, Vec<String>)> = vec![];
+        let mut others: Vec<(&str, Vec<Label>)> = vec![];
         for p in parameters.iter().filter(|p| *p != x) {
             if let Ok(l) = labels(table, p)
                 && distinct(&l).len() > 1
@@ -164,16 +180,15 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 others.push((p.as_str(), l));
             }
         }
-        let key = |r: usize, cols: &[&(&str, Vec<String>)]| -> Vec<String> {
-            cols.iter().map(|(_, l)| l[r].clone()).collect()
-        };
+        let key =
+            |r: usize, cols: &[&(&str, Vec<Label>)]| -> Vec<Label> { cols.iter().map(|(_, l)| l[r].clone()).collect() };
         // The distinct keys of `rows`, in order of first appearance.
-        let groups_of = |rows: &[usize], cols: &[&(&str, Vec<String>)]| -> Vec<Vec<String>> {
-            let mut seen: HashSet<Vec<String>> = HashSet::new();
+        let groups_of = |rows: &[usize], cols: &[&(&str, Vec<Label>)]| -> Vec<Vec<Label>> {
+            let mut seen: HashSet<Vec<Label>> = HashSet::new();
             rows.iter().map(|&r| key(r, cols)).filter(|k| seen.insert(k.clone())).collect()
         };
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
-        let all_cols: Vec<&(&str, Vec<String>)> = others.iter().collect();
+        let all_cols: Vec<&(&str, Vec<Label>)> = others.iter().collect();
         // Facet by the parameter with the fewest values when one chart would hold too
         // many lines and another parameter is left to draw the lines; never by the
         // statistic of random samples, whose mean and p95 lines belong together.
@@ -182,11 +197,11 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 (0..others.len()).filter(|&k| others[k].0 != STATISTIC).min_by_key(|&k| distinct(&others[k].1).len())
             })
             .flatten();
-        let line_cols: Vec<&(&str, Vec<String>)> =
+        let line_cols: Vec<&(&str, Vec<Label>)> =
             others.iter().enumerate().filter(|(j, _)| Some(*j) != facet).map(|(_, o)| o).collect();
         let by: Vec<&str> = line_cols.iter().map(|(n, _)| *n).collect();
         // (facet value, rows) for each chart's rows before splitting.
-        let facets: Vec<(Option<&String>, Vec<usize>)> = match facet {
+        let facets: Vec<(Option<&Label>, Vec<usize>)> = match facet {
             None => vec![(None, all_rows.clone())],
             Some(k) => distinct(&others[k].1)
                 .into_iter()
@@ -194,7 +209,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 .collect(),
         };
         // Each facet's lines in parts of at most MAX_LINES, near-equal.
-        let mut parts: Vec<(Option<&String>, usize, usize, Vec<usize>)> = vec![];
+        let mut parts: Vec<(Option<&Label>, usize, usize, Vec<usize>)> = vec![];
         // A mean line and its p95 line stay in one part: the lines are ordered so that
         // they are neighbours, and the parts hold an even number of lines.
         let statistic_at = line_cols.iter().position(|(n, _)| *n == STATISTIC);
@@ -213,7 +228,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 per += 1;
             }
             // Each row to the part of its line: line k is in part k / per.
-            let line_of: HashMap<&Vec<String>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
+            let line_of: HashMap<&Vec<Label>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
             let mut mine: Vec<Vec<usize>> = vec![vec![]; lines.len().div_ceil(per)];
             for &r in rows {
                 if let Some(&k) = line_of.get(&key(r, &line_cols)) {
