@@ -46,7 +46,7 @@ fn a_panic_and_an_error_are_failed_rows_and_the_rest_is_untouched() {
     let alone_table = PeakTable::from_outcomes(&study, &alone, &alone_report.outcomes);
     for column in ["bridge_disp_mm", "contact_front_max_kn", "car_body_acc_ms2"] {
         let (all, solo) = (table.numbers(column).unwrap(), alone_table.numbers(column).unwrap());
-        assert!(all[1].is_none() && all[2].is_none(), "failed rows have empty peaks");
-        assert_eq!((all[0], all[3]), (solo[0], solo[1]), "{column}");
+        assert!(all.get(1).is_none() && all.get(2).is_none(), "failed rows have empty peaks");
+        assert_eq!((all.get(0), all.get(3)), (solo.get(0), solo.get(1)), "{column}");
     }
 }

@@ -164,15 +164,15 @@ values = ["damped_newmark", "wilson_theta"]
     for k in 0..3 {
         let v = table.numbers(&format!("vehicle{k}_contact_min_kn")).unwrap();
         // Row 0 is the single car: it is vehicle 0 and has no vehicles 1 and 2.
-        assert_eq!(v[0].is_some(), k == 0, "vehicle {k} of the single car");
-        assert!(v[2].is_some());
-        assert!(v[2].unwrap() <= front_min[2].unwrap() + 1e-9);
+        assert_eq!(v.get(0).is_some(), k == 0, "vehicle {k} of the single car");
+        assert!(v.get(2).is_some());
+        assert!(v.get(2).unwrap() <= front_min.get(2).unwrap() + 1e-9);
     }
     // The Wilson-θ and Newmark runs of the 3-car train agree to 1 % at this step.
     let disp = table.numbers("bridge_disp_mm").unwrap();
-    common::assert_close("Wilson vs Newmark, 3 cars", disp[3].unwrap(), disp[2].unwrap(), 0.01);
+    common::assert_close("Wilson vs Newmark, 3 cars", disp.get(3).unwrap(), disp.get(2).unwrap(), 0.01);
     // Two bogies of neighbouring cars share the span: the train deflects it more.
-    assert!(disp[2].unwrap() > disp[0].unwrap(), "more cars, more deck deflection");
+    assert!(disp.get(2).unwrap() > disp.get(0).unwrap(), "more cars, more deck deflection");
 }
 
 /// `train.hslm` makes the train an HSLM-A train of moving axle loads (EN 1991-2 Annex E;

@@ -68,7 +68,7 @@ fn edited(table: &Path, dir: &Path, name: &str, edit: impl Fn(&mut vtb::report::
     out.join("peaks.parquet")
 }
 
-fn numbers_mut<'a>(t: &'a mut vtb::report::table::PeakTable, name: &str) -> &'a mut Vec<Option<f64>> {
+fn numbers_mut<'a>(t: &'a mut vtb::report::table::PeakTable, name: &str) -> &'a mut vtb::report::table::Numbers {
     match t.columns.iter_mut().find(|(n, _)| n == name).map(|(_, c)| c) {
         Some(ColumnData::Number(v)) => v,
         _ => panic!("no numeric column {name}"),
@@ -85,12 +85,12 @@ fn a_bound_on_a_missing_or_nan_value_fails() {
     let (bounds, table) = passing_table(&dir);
     assert_eq!(code(&check(&table, &bounds)), 0);
 
-    let nan = edited(&table, &dir, "nan", |t| numbers_mut(t, "bridge_disp_mm")[1] = Some(f64::NAN));
+    let nan = edited(&table, &dir, "nan", |t| numbers_mut(t, "bridge_disp_mm").set(1, Some(f64::NAN)));
     let o = check(&nan, &bounds);
     assert_eq!(code(&o), 3, "{}", err(&o));
     assert!(err(&o).contains("bridge_disp_mm cannot be checked") && err(&o).contains("NaN"), "{}", err(&o));
 
-    let null = edited(&table, &dir, "null", |t| numbers_mut(t, "bridge_disp_mm")[2] = None);
+    let null = edited(&table, &dir, "null", |t| numbers_mut(t, "bridge_disp_mm").set(2, None));
     let o = check(&null, &bounds);
     assert_eq!(code(&o), 3, "{}", err(&o));
     assert!(err(&o).contains("empty (null) in a case that ran"), "{}", err(&o));
@@ -110,7 +110,7 @@ fn a_bound_on_a_missing_or_nan_value_fails() {
         if let Some((_, ColumnData::Text(s))) = t.columns.iter_mut().find(|(n, _)| n == "status") {
             s[0] = Some("failed".into());
         }
-        numbers_mut(t, "bridge_disp_mm")[0] = None;
+        numbers_mut(t, "bridge_disp_mm").set(0, None);
     });
     assert_eq!(code(&check(&failed, &bounds)), 1);
 }

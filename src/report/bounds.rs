@@ -122,7 +122,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
         for (k, b) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
             let value = match table.column(&b.column) {
                 None => Err(format!("the table has no column `{}`", b.column)),
-                Some(super::table::ColumnData::Number(v)) => match v[row] {
+                Some(super::table::ColumnData::Number(v)) => match v.get(row) {
                     None => Err("the value is empty (null) in a case that ran; a response this case does not \
                                  have (a bridge column without spans, a car body of moving forces) cannot pass \
                                  a bound"

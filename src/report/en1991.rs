@@ -51,8 +51,8 @@ const CHECKS: [Check; 4] = [
 ];
 
 /// The row of the largest value of `values` among `rows`, with the value.
-fn worst(values: &[Option<f64>], rows: &[usize]) -> Option<(usize, f64)> {
-    rows.iter().filter_map(|&r| values.get(r).copied().flatten().map(|v| (r, v))).max_by(|a, b| a.1.total_cmp(&b.1))
+fn worst(values: &super::table::Numbers, rows: &[usize]) -> Option<(usize, f64)> {
+    rows.iter().filter_map(|&r| values.get(r).map(|v| (r, v))).max_by(|a, b| a.1.total_cmp(&b.1))
 }
 
 /// The chapter, if the study runs HSLM trains (`None` otherwise). `cases` are the

@@ -2,7 +2,7 @@
 //! touches polars.
 
 use super::atomic::{with_suffix, write_atomically};
-use super::table::{ColumnData, PeakTable};
+use super::table::{ColumnData, Numbers, PeakTable};
 use polars::prelude::*;
 use std::path::Path;
 
@@ -23,7 +23,7 @@ fn frame_of_rows(table: &PeakTable, rows: std::ops::Range<usize>) -> PolarsResul
         .iter()
         .map(|(name, data)| match data {
             ColumnData::Index(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
-            ColumnData::Number(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
+            ColumnData::Number(v) => Column::new(name.as_str().into(), v.slice(rows.clone()).collect::<Vec<_>>()),
             ColumnData::Text(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
         })
         .collect();
@@ -47,7 +47,7 @@ pub fn from_frame(df: &DataFrame) -> PolarsResult<PeakTable> {
             DataType::UInt64 => ColumnData::Index(c.u64()?.iter().map(|v| v.unwrap_or(0)).collect()),
             DataType::Int64 => ColumnData::Index(c.i64()?.iter().map(|v| v.unwrap_or(0) as u64).collect()),
             DataType::String => ColumnData::Text(c.str()?.iter().map(|v| v.map(str::to_string)).collect()),
-            DataType::Null => ColumnData::Number(vec![None; c.len()]),
+            DataType::Null => ColumnData::Number(Numbers::empty(c.len())),
             _ => ColumnData::Number(c.cast(&DataType::Float64)?.f64()?.iter().collect()),
         };
         columns.push((name, data));

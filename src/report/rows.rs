@@ -7,7 +7,7 @@
 //! (`docs/benchmarks.md`, "Memory at the case limit").
 
 use super::number::round_time_s;
-use super::table::{ColumnData, PeakTable, STATUS_FAILED, STATUS_OK, WINDOW_END, WINDOW_START};
+use super::table::{ColumnData, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, WINDOW_END, WINDOW_START};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::response::{CaseOutcome, CasePeaks, Extremes};
 use crate::study::{Study, StudyCase};
@@ -183,11 +183,11 @@ pub struct TableRows {
     /// (computed over the whole study, so that a shard's rows are the study's rows).
     study_wide: HashSet<String>,
     /// Each peak column's values, then their times, then the window's start and end.
-    peaks: Vec<Vec<Option<f64>>>,
+    peaks: Vec<Numbers>,
     /// The [`PER_POINT`] columns of each extra bridge point, as many as the most any case has.
-    points: Vec<[Vec<Option<f64>>; PER_POINT]>,
+    points: Vec<[Numbers; PER_POINT]>,
     /// The [`PER_VEHICLE`] columns of each vehicle, as many as the most any case has.
-    vehicles: Vec<[Vec<Option<f64>>; PER_VEHICLE]>,
+    vehicles: Vec<[Numbers; PER_VEHICLE]>,
     /// `None` for a case not (yet) run.
     status: Vec<Option<String>>,
     message: Vec<Option<String>>,
@@ -215,7 +215,7 @@ impl TableRows {
         Self {
             row_of: cases.iter().enumerate().map(|(r, c)| (c.index, r)).collect(),
             study_wide: super::warnings::shared_warnings(&study.cases),
-            peaks: vec![vec![None; n]; points_at()],
+            peaks: vec![Numbers::empty(n); points_at()],
             points: vec![],
             vehicles: vec![],
             status: vec![None; n],
@@ -245,22 +245,22 @@ impl TableRows {
         let row = CaseRow::of(case, outcome);
         let n = self.status.len();
         for (k, column) in self.peaks.iter_mut().enumerate() {
-            column[r] = row.cell(k);
+            column.set(r, row.cell(k));
         }
         while self.points.len() + 1 < row.n_points {
-            self.points.push(std::array::from_fn(|_| vec![None; n]));
+            self.points.push(std::array::from_fn(|_| Numbers::empty(n)));
         }
         for (k, columns) in self.points.iter_mut().enumerate() {
             for (j, column) in columns.iter_mut().enumerate() {
-                column[r] = row.point(k + 1, j);
+                column.set(r, row.point(k + 1, j));
             }
         }
         while self.vehicles.len() < row.n_vehicles {
-            self.vehicles.push(std::array::from_fn(|_| vec![None; n]));
+            self.vehicles.push(std::array::from_fn(|_| Numbers::empty(n)));
         }
         for (k, columns) in self.vehicles.iter_mut().enumerate() {
             for (j, column) in columns.iter_mut().enumerate() {
-                column[r] = row.vehicle(k, j);
+                column.set(r, row.vehicle(k, j));
             }
         }
         let (status, message) = match (row.ran(), row.error()) {

@@ -29,7 +29,7 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
     let n = stats.n_rows();
     let mut columns: Vec<(String, ColumnData)> = vec![];
     let twice = |data: &ColumnData| match data {
-        ColumnData::Number(v) => ColumnData::Number(v.iter().chain(v).copied().collect()),
+        ColumnData::Number(v) => ColumnData::Number(v.iter().chain(v.iter()).collect()),
         ColumnData::Text(v) => ColumnData::Text(v.iter().chain(v).cloned().collect()),
         ColumnData::Index(v) => ColumnData::Index(v.iter().chain(v).copied().collect()),
     };
@@ -44,10 +44,10 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
         ColumnData::Text(SHOWN.iter().flat_map(|s| std::iter::repeat_n(Some(s.to_string()), n)).collect()),
     ));
     for col in PEAK_COLUMNS {
-        let parts: Vec<&[Option<f64>]> =
+        let parts: Vec<&super::table::Numbers> =
             SHOWN.iter().filter_map(|s| stats.numbers(&format!("{}_{s}", col.name))).collect();
         if parts.len() == SHOWN.len() {
-            columns.push((col.name.to_string(), ColumnData::Number(parts.concat())));
+            columns.push((col.name.to_string(), ColumnData::Number(parts.iter().flat_map(|p| p.iter()).collect())));
         }
     }
     params.push("statistic".into());
@@ -67,7 +67,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
     let shown: Vec<&str> = SUMMARY_COLUMNS
         .iter()
         .copied()
-        .filter(|c| stats.numbers(&format!("{c}_mean")).is_some_and(|v| v.iter().any(Option::is_some)))
+        .filter(|c| stats.numbers(&format!("{c}_mean")).is_some_and(|v| v.iter().any(|x| x.is_some())))
         .collect();
     let head: Vec<String> = others
         .iter()
@@ -86,14 +86,14 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
         let mut cells: Vec<String> = others
             .iter()
             .map(|p| match stats.column(p) {
-                Some(ColumnData::Number(v)) => v[r].map_or("-".to_string(), |x| x.to_string()),
+                Some(ColumnData::Number(v)) => v.get(r).map_or("-".to_string(), |x| x.to_string()),
                 Some(ColumnData::Text(v)) => v[r].clone().unwrap_or_default(),
                 _ => String::new(),
             })
             .collect();
         cells.push(n.get(r).map_or(String::new(), |n| n.to_string()));
         for c in &shown {
-            let get = |stat: &str| stats.numbers(&format!("{c}_{stat}")).and_then(|v| v[r]);
+            let get = |stat: &str| stats.numbers(&format!("{c}_{stat}")).and_then(|v| v.get(r));
             cells.push(format!("{} / {} / {}", fmt(get("mean")), fmt(get("p95")), fmt(get("p95_upper95"))));
         }
         let _ = writeln!(s, "| {} |", cells.join(" | "));
@@ -187,7 +187,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
         others
             .iter()
             .map(|p| match table.column(p) {
-                Some(ColumnData::Number(v)) => v[r].map_or(String::new(), |x| format!("{x}")),
+                Some(ColumnData::Number(v)) => v.get(r).map_or(String::new(), |x| format!("{x}")),
                 Some(ColumnData::Text(v)) => v[r].clone().unwrap_or_default(),
                 _ => String::new(),
             })
@@ -213,7 +213,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
     let mut columns: Vec<(String, ColumnData)> = vec![("case".into(), ColumnData::Text(labels))];
     for p in &others {
         let data = match table.column(p) {
-            Some(ColumnData::Number(v)) => ColumnData::Number(groups.iter().map(|(_, rows)| v[rows[0]]).collect()),
+            Some(ColumnData::Number(v)) => ColumnData::Number(groups.iter().map(|(_, rows)| v.get(rows[0])).collect()),
             Some(ColumnData::Text(v)) => ColumnData::Text(groups.iter().map(|(_, rows)| v[rows[0]].clone()).collect()),
             _ => continue,
         };
@@ -224,7 +224,9 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
         let Some(values) = table.numbers(col.name) else { continue };
         let stats: Vec<Option<Statistics>> = groups
             .iter()
-            .map(|(_, rows)| Statistics::of(&rows.iter().map(|&r| values[r].unwrap_or(f64::NAN)).collect::<Vec<_>>()))
+            .map(|(_, rows)| {
+                Statistics::of(&rows.iter().map(|&r| values.get(r).unwrap_or(f64::NAN)).collect::<Vec<_>>())
+            })
             .collect();
         for s in STATISTICS {
             let data = stats.iter().map(|st| st.and_then(|st| st.get(s))).collect();

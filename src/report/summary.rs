@@ -133,13 +133,16 @@ fn case_columns(table: &PeakTable) -> String {
     let _ = writeln!(s, "| response | {} |", table.case_labels().join(" | "));
     let _ = writeln!(s, "|---|{}", "---|".repeat(n));
     for col in PEAK_COLUMNS {
-        let values = table.numbers(col.name).unwrap_or(&[]);
-        let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i).copied().flatten(), col.digits)).collect();
+        let values = table.numbers(col.name).unwrap_or(&super::table::NO_NUMBERS);
+        let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i), col.digits)).collect();
         let _ = writeln!(s, "| {} | {} |", col.label, cells.join(" | "));
     }
-    let (from, to) = (table.numbers(WINDOW_START).unwrap_or(&[]), table.numbers(WINDOW_END).unwrap_or(&[]));
+    let (from, to) = (
+        table.numbers(WINDOW_START).unwrap_or(&super::table::NO_NUMBERS),
+        table.numbers(WINDOW_END).unwrap_or(&super::table::NO_NUMBERS),
+    );
     let cells: Vec<String> = (0..n)
-        .map(|i| match (from.get(i).copied().flatten(), to.get(i).copied().flatten()) {
+        .map(|i| match (from.get(i), to.get(i)) {
             (Some(a), Some(b)) => format!("{a:.3}-{b:.3}"),
             _ => "-".into(),
         })
@@ -152,7 +155,7 @@ fn case_columns(table: &PeakTable) -> String {
 fn extremes(table: &PeakTable) -> String {
     let mut s = "| response | largest | case | smallest | case |\n|---|---|---|---|---|\n".to_string();
     for col in PEAK_COLUMNS {
-        let values = table.numbers(col.name).unwrap_or(&[]);
+        let values = table.numbers(col.name).unwrap_or(&super::table::NO_NUMBERS);
         let pick = |better: fn(f64, f64) -> bool| {
             values.iter().enumerate().filter_map(|(i, v)| v.map(|v| (i, v))).fold(
                 None,
@@ -217,7 +220,7 @@ fn describe(table: &PeakTable, i: usize) -> String {
             break;
         }
         let v = match table.column(name) {
-            Some(super::table::ColumnData::Number(v)) => v[i].map(|x| format!("{x}")),
+            Some(super::table::ColumnData::Number(v)) => v.get(i).map(|x| format!("{x}")),
             Some(super::table::ColumnData::Text(v)) => v[i].clone(),
             _ => None,
         };
@@ -248,12 +251,12 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
     for (k, name) in PAPER_TABLE1_COLUMNS.iter().enumerate() {
         let col = PEAK_COLUMNS.iter().find(|c| c.name == *name);
         let (label, digits) = col.map_or((*name, 4), |c| (c.label, c.digits));
-        let values = table.numbers(name).unwrap_or(&[]);
+        let values = table.numbers(name).unwrap_or(&super::table::NO_NUMBERS);
         let cells: Vec<String> = rows
             .iter()
             .map(|(r, paper)| {
                 let want = paper[k];
-                match values.get(*r).copied().flatten() {
+                match values.get(*r) {
                     Some(v) => format!(
                         "{} | {} | {:+.1} %",
                         super::number::significant(want, 4),

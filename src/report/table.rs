@@ -9,9 +9,75 @@ use crate::study::{AxisValue, Param, Study, StudyCase};
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
     Index(Vec<u64>),
-    Number(Vec<Option<f64>>),
+    Number(Numbers),
     Text(Vec<Option<String>>),
 }
+
+/// A column of numbers, each cell a number or empty, in 8 bytes a cell (an
+/// `Option<f64>` takes 16): an empty cell is one NaN bit pattern that arithmetic never
+/// makes, so every number, a NaN read from a file included, is kept as it is. At the
+/// 100,000-case limit this halves the table's 40-odd numeric columns, 35 MB.
+#[derive(Debug, Clone, Default)]
+pub struct Numbers(Vec<f64>);
+
+/// The bits of an empty cell: a signalling NaN with a payload of 1, which no operation
+/// on numbers returns (they give quiet NaNs).
+const EMPTY_BITS: u64 = 0x7ff4_0000_0000_0001;
+
+impl Numbers {
+    /// `n` empty cells.
+    pub fn empty(n: usize) -> Self {
+        Self(vec![f64::from_bits(EMPTY_BITS); n])
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Cell `r`: `None` if it is empty or past the end.
+    pub fn get(&self, r: usize) -> Option<f64> {
+        self.0.get(r).copied().filter(|v| v.to_bits() != EMPTY_BITS)
+    }
+
+    /// Sets cell `r`.
+    pub fn set(&mut self, r: usize, value: Option<f64>) {
+        self.0[r] = cell(value);
+    }
+
+    /// The cells in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = Option<f64>> + Clone + '_ {
+        (0..self.0.len()).map(|r| self.get(r))
+    }
+
+    /// Cells `rows`.
+    pub fn slice(&self, rows: std::ops::Range<usize>) -> impl ExactSizeIterator<Item = Option<f64>> + '_ {
+        rows.map(|r| self.get(r))
+    }
+}
+
+fn cell(value: Option<f64>) -> f64 {
+    value.unwrap_or(f64::from_bits(EMPTY_BITS))
+}
+
+impl FromIterator<Option<f64>> for Numbers {
+    fn from_iter<I: IntoIterator<Item = Option<f64>>>(cells: I) -> Self {
+        Self(cells.into_iter().map(cell).collect())
+    }
+}
+
+impl PartialEq for Numbers {
+    /// Cell by cell, as `Option<f64>` compares (a NaN equals nothing).
+    fn eq(&self, other: &Self) -> bool {
+        self.iter().eq(other.iter())
+    }
+}
+
+/// A column of no cells, for a missing one.
+pub static NO_NUMBERS: Numbers = Numbers(Vec::new());
 
 impl ColumnData {
     pub fn len(&self) -> usize {
@@ -58,7 +124,7 @@ impl PeakTable {
         self.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c)
     }
 
-    pub fn numbers(&self, name: &str) -> Option<&[Option<f64>]> {
+    pub fn numbers(&self, name: &str) -> Option<&Numbers> {
         match self.column(name)? {
             ColumnData::Number(v) => Some(v),
             _ => None,
@@ -89,7 +155,7 @@ impl PeakTable {
             .map(|(name, data)| {
                 let picked = match data {
                     ColumnData::Index(v) => ColumnData::Index(rows.iter().map(|&r| v[r]).collect()),
-                    ColumnData::Number(v) => ColumnData::Number(rows.iter().map(|&r| v[r]).collect()),
+                    ColumnData::Number(v) => ColumnData::Number(rows.iter().map(|&r| v.get(r)).collect()),
                     ColumnData::Text(v) => ColumnData::Text(rows.iter().map(|&r| v[r].clone()).collect()),
                 };
                 (name.clone(), picked)
@@ -155,4 +221,26 @@ pub const BRIDGE_N3: &str = "bridge_n3_hz";
 pub fn shared_bridge_frequencies(cases: &[StudyCase]) -> Option<crate::solve::deck_band::BridgeFrequencies> {
     let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
     if f.windows(2).all(|w| w[0] == w[1]) { f.first().copied().flatten() } else { None }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_keep_every_value_and_tell_empty_cells_apart() {
+        let cells = [Some(1.5), None, Some(f64::NAN), Some(-0.0), Some(f64::INFINITY), None];
+        let numbers: Numbers = cells.iter().copied().collect();
+        assert_eq!(numbers.len(), cells.len());
+        for (r, want) in cells.iter().enumerate() {
+            let got = numbers.get(r);
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "cell {r}");
+        }
+        assert_eq!(numbers.get(cells.len()), None, "past the end");
+        // Arithmetic never makes the empty cell's bits.
+        let (zero, inf) = (std::hint::black_box(0.0f64), std::hint::black_box(f64::INFINITY));
+        let made = [f64::NAN, zero / zero, inf - inf, (zero - 1.0).sqrt(), f64::NAN * inf, zero * inf];
+        assert!(made.iter().all(|v| v.to_bits() != EMPTY_BITS));
+        assert_eq!(std::mem::size_of_val(&numbers.0[0]), 8);
+    }
 }

@@ -374,7 +374,7 @@ fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: 
         let values = t.numbers(&column);
         for row in (0..t.n_rows()).filter(|&r| labels_ok(r)) {
             checked += 1;
-            if let Some(v) = values.and_then(|v| v[row]).filter(|v| v.is_finite()) {
+            if let Some(v) = values.and_then(|v| v.get(row)).filter(|v| v.is_finite()) {
                 let margin = b.max.map_or(f64::INFINITY, |hi| hi - v).min(b.min.map_or(f64::INFINITY, |lo| v - lo));
                 if closest.is_none_or(|(_, _, m)| margin < m) {
                     closest = Some((row, v, margin));

@@ -12,7 +12,7 @@ use std::rc::Rc;
 
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
     match table.column(column) {
-        Some(ColumnData::Number(v)) => Ok(v.clone()),
+        Some(ColumnData::Number(v)) => Ok(v.iter().collect()),
         Some(ColumnData::Index(v)) => Ok(v.iter().map(|&i| Some(i as f64)).collect()),
         Some(ColumnData::Text(_)) => Err(format!("column `{column}` holds words, not numbers")),
         None => Err(format!(
@@ -154,7 +154,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
     }
     // A column no case gives a value (a car body of moving forces, a rail without a
     // track) has nothing to draw.
-    ys.retain(|y| table.numbers(y).is_some_and(|v| v.iter().any(Option::is_some)));
+    ys.retain(|y| table.numbers(y).is_some_and(|v| v.iter().any(|x| x.is_some())));
     let mut out = StudyCharts::default();
     for x in parameters {
         let Ok(xs) = numbers(table, x) else { continue };
@@ -409,7 +409,7 @@ mod facet_tests {
         let (mut table, mut params) = grid(&[("spectrum", 2), ("statistic", 2), ("other", 6), ("x", 3)]);
         let stat: Vec<Option<String>> = match table.column("statistic") {
             Some(ColumnData::Number(v)) => {
-                v.iter().map(|s| Some(if *s == Some(1.0) { "mean" } else { "p95" }.to_string())).collect()
+                v.iter().map(|s| Some(if s == Some(1.0) { "mean" } else { "p95" }.to_string())).collect()
             }
             _ => unreachable!(),
         };
