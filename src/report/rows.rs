@@ -177,8 +177,8 @@ pub fn filled(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> F
 /// the table's own columns and no outcome ([`TableRows::finish`] makes the table).
 #[derive(Debug)]
 pub struct TableRows {
-    /// Each case's row, by case index.
-    row_of: HashMap<usize, usize>,
+    /// Each row's case index, for finding a case's row.
+    rows: RowIndex,
     /// A warning every case of the study has is the study's: given once, in the summary
     /// (computed over the whole study, so that a shard's rows are the study's rows).
     study_wide: HashSet<String>,
@@ -197,6 +197,31 @@ pub struct TableRows {
     solver_time_s: f64,
 }
 
+/// Finds the row of a case index: by bisection when the cases are in index order (a
+/// study's, a shard's: 8 bytes a case), else through a map.
+#[derive(Debug)]
+enum RowIndex {
+    Sorted(Vec<usize>),
+    Map(HashMap<usize, usize>),
+}
+
+impl RowIndex {
+    fn of(cases: &[StudyCase]) -> Self {
+        if cases.windows(2).all(|w| w[0].index < w[1].index) {
+            RowIndex::Sorted(cases.iter().map(|c| c.index).collect())
+        } else {
+            RowIndex::Map(cases.iter().enumerate().map(|(r, c)| (c.index, r)).collect())
+        }
+    }
+
+    fn row(&self, index: usize) -> Option<usize> {
+        match self {
+            RowIndex::Sorted(indices) => indices.binary_search(&index).ok(),
+            RowIndex::Map(rows) => rows.get(&index).copied(),
+        }
+    }
+}
+
 /// A finished [`TableRows`].
 #[derive(Debug)]
 pub struct FilledTable {
@@ -213,7 +238,7 @@ impl TableRows {
     pub fn new(study: &Study, cases: &[StudyCase]) -> Self {
         let n = cases.len();
         Self {
-            row_of: cases.iter().enumerate().map(|(r, c)| (c.index, r)).collect(),
+            rows: RowIndex::of(cases),
             study_wide: super::warnings::shared_warnings(&study.cases),
             peaks: vec![Numbers::empty(n); points_at()],
             points: vec![],
@@ -241,7 +266,7 @@ impl TableRows {
     /// Fills the row of `case` from its `outcome` (a later outcome of one case replaces
     /// an earlier one); a case not of this table is ignored.
     pub fn add(&mut self, case: &StudyCase, outcome: &CaseOutcome) {
-        let Some(&r) = self.row_of.get(&case.index) else { return };
+        let Some(r) = self.rows.row(case.index) else { return };
         let row = CaseRow::of(case, outcome);
         let n = self.status.len();
         for (k, column) in self.peaks.iter_mut().enumerate() {

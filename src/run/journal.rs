@@ -20,6 +20,15 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+/// A case's line in the part file: 16 bytes (a study has at most 100,000 cases and a
+/// line is a few KB).
+#[derive(Debug, Clone, Copy)]
+struct LineAt {
+    case_index: u32,
+    length: u32,
+    offset: u64,
+}
+
 /// Longest time a finished case may sit in the page cache before it is synced.
 pub const SYNC_INTERVAL: Duration = Duration::from_secs(2);
 
@@ -33,8 +42,8 @@ pub struct Journal {
 struct PartFile {
     file: File,
     synced: Instant,
-    /// (case index, byte offset, length) of each line written whole, in writing order.
-    lines: Vec<(usize, u64, usize)>,
+    /// Where each line written whole is, in writing order.
+    lines: Vec<LineAt>,
 }
 
 impl Journal {
@@ -56,13 +65,16 @@ impl Journal {
     pub fn record(&self, case: &StudyCase, outcome: &CaseOutcome) -> std::io::Result<()> {
         let mut line = serde_json::to_vec(&CaseRecord::of(case, outcome)).map_err(std::io::Error::other)?;
         line.push(b'\n');
+        let (Ok(case_index), Ok(length)) = (u32::try_from(case.index), u32::try_from(line.len())) else {
+            return Err(std::io::Error::other(format!("case {} or its record is too large to index", case.index)));
+        };
         let mut guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
         let part = &mut *guard;
         // The file's length, not a running count: a write cut short by a full disk
         // leaves part of a line, and the lines after it start where the file ends.
         let offset = part.file.metadata()?.len();
         part.file.write_all(&line)?;
-        part.lines.push((case.index, offset, line.len()));
+        part.lines.push(LineAt { case_index, length, offset });
         if part.synced.elapsed() >= SYNC_INTERVAL {
             part.file.sync_data()?;
             part.synced = Instant::now();
@@ -91,15 +103,15 @@ impl Journal {
             guard.lines.clone()
         };
         // Stable: of two lines of one case, the later stays last.
-        lines.sort_by_key(|&(index, _, _)| index);
+        lines.sort_by_key(|l| l.case_index);
         let mut file = File::open(&self.path)?;
         let (mut missing, mut line) = (0, vec![]);
         for index in indices {
-            let end = lines.partition_point(|&(i, _, _)| i <= index);
+            let end = lines.partition_point(|l| (l.case_index as usize) <= index);
             match lines[..end].last() {
-                Some(&(i, offset, len)) if i == index => {
-                    line.resize(len, 0);
-                    file.seek(SeekFrom::Start(offset))?;
+                Some(l) if l.case_index as usize == index => {
+                    line.resize(l.length as usize, 0);
+                    file.seek(SeekFrom::Start(l.offset))?;
                     file.read_exact(&mut line)?;
                     out.write_all(&line)?;
                 }
