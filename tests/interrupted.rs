@@ -136,6 +136,10 @@ fn killed_and_interrupted_runs_resume_to_the_uninterrupted_table() {
     assert!(!out.join("peaks.csv").exists(), "no table from an interrupted run");
     let after_int = recorded(&out);
     assert!(after_int > after_kill && after_int < N_CASES, "{after_kill} -> {after_int}");
+    // The resumed run reused every record there was, so its own part file holds them all
+    // and the killed run's is gone: resuming again reads one copy, the folder does not grow.
+    let parts = std::fs::read_dir(out.join("progress")).unwrap().count();
+    assert_eq!(parts, 1, "one part file after a resume");
 
     // The last resume runs only the missing cases and gives the reference table.
     let o = run(&study, &out, &["--resume", "--threads", "2"]);

@@ -71,7 +71,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let n_threads = thread_count(args.threads)?;
     let study = load(path, args.verdict.quiet)?;
     let shard = shard_of(args.shard, args.verdict.quiet)?;
-    // The study's own cases, borrowed (a copy would hold every model twice at the
+    // The study's own cases, borrowed (a copy would hold every case twice at the
     // 100,000-case limit); a shard's are its own.
     let cases: Cow<[StudyCase]> = match shard {
         Some((i, n)) => Cow::Owned(crate::run::shard::shard_cases(&study, i, n)),
@@ -110,11 +110,11 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     // The table, filled as cases end: each outcome itself is dropped once its record is in
     // the journal (at the case limit the outcomes would hold hundreds of MB).
     let mut rows = TableRows::new(&study, &cases);
-    let (resumed_cases, todo): (usize, Cow<[StudyCase]>) = if args.resume {
-        let (done, todo) = resumed(&folder, &cases, &journal, &mut rows, args.verdict.quiet)?;
-        (done, Cow::Owned(todo))
+    let (resumed_cases, todo, resume_error): (usize, Cow<[StudyCase]>, _) = if args.resume {
+        let (done, todo, error) = resumed(&folder, &cases, &journal, &mut rows, args.verdict.quiet)?;
+        (done, Cow::Owned(todo), error)
     } else {
-        (0, Cow::Borrowed(&cases[..]))
+        (0, Cow::Borrowed(&cases[..]), None)
     };
     let rows = Mutex::new(rows);
 
@@ -163,13 +163,13 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         }
         Ok(())
     })?;
-    let journal_warning = report.journal_error.as_ref().map(|e| crate::report::warnings::WarningNote {
+    let journal_warning = resume_error.or(report.journal_error).map(|e| crate::report::warnings::WarningNote {
         kind: "journal".into(),
         text: match unrecorded {
             0 => format!("{e}: an interruption now would lose finished cases"),
             n => format!(
-                "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them and `vtb merge` or \
-                 `--resume` would run them again"
+                "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them: `--resume` would run them \
+                 again, and `vtb merge` refuses this folder as a part"
             ),
         },
         cases: 0,
@@ -259,32 +259,49 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
 
 /// Fills `rows` with the cases an interrupted (or finished) run of the same models already
 /// did, each recorded again in this run's `journal` (so that it holds every case of the
-/// table); how many they are, and the cases left to run.
+/// table); how many they are, the cases left to run, and the first failure to record
+/// one (the run goes on: the journal holds such a line in memory for `outcomes.jsonl`).
+/// When this run reused every record the folder had, and each is in its own part file
+/// now, the older part files are removed: resuming again reads one copy of each record,
+/// and the folder does not grow.
 fn resumed(
     folder: &StudyFolder,
     cases: &[StudyCase],
     journal: &journal::Journal,
     rows: &mut TableRows,
     quiet: bool,
-) -> Result<(usize, Vec<StudyCase>)> {
+) -> Result<(usize, Vec<StudyCase>, Option<String>)> {
     let (records, torn) = journal::read_records(folder, true)
         .with_context(|| format!("cannot read {}", folder.progress_dir().display()))?;
-    let (mut done, mut todo) = (0, vec![]);
+    let (mut done, mut todo, mut first_error) = (0, vec![], None);
+    let mut reused: std::collections::HashSet<String> = Default::default();
     for c in cases {
-        match records.get(&crate::study::fingerprint::case_fingerprint(c)) {
+        let fingerprint = crate::study::fingerprint::case_fingerprint(c);
+        match records.get(&fingerprint) {
             Some(r) => {
+                reused.insert(fingerprint);
                 let outcome = r.outcome(c.index);
-                journal
-                    .record(c, &outcome)
-                    .with_context(|| format!("cannot record case {} in {}", c.name, journal.path().display()))?;
+                if let Err(e) = journal.record(c, &outcome) {
+                    first_error.get_or_insert_with(|| {
+                        format!("cannot record case {} in {}: {e}", c.name, journal.path().display())
+                    });
+                }
                 rows.add(c, &outcome);
                 done += 1;
             }
             None => todo.push(c.clone()),
         }
     }
+    // Only when this run reused every record there is: the others (a case another shard or
+    // an edited study had) stay for a later run that needs them.
+    let every_record_reused = reused.len() == records.len();
+    drop(records);
+    if every_record_reused && first_error.is_none() && journal.sync().is_ok() {
+        // Best effort: a part file left behind only costs a second copy.
+        let _ = journal::remove_other_parts(folder, journal.path());
+    }
     if quiet {
-        return Ok((done, todo));
+        return Ok((done, todo, first_error));
     }
     eprintln!(
         "resuming {}: {} of {} cases already done, {} to run{}",
@@ -298,7 +315,7 @@ fn resumed(
             String::new()
         }
     );
-    Ok((done, todo))
+    Ok((done, todo, first_error))
 }
 
 /// A flag raised by the first SIGINT or SIGTERM (a clean stop: running cases finish);

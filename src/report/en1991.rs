@@ -59,9 +59,12 @@ fn worst(values: &super::table::Numbers, rows: &[usize]) -> Option<(usize, f64)>
 /// table's rows in order.
 pub fn en1991_section(study: &Study, cases: &[StudyCase], table: &PeakTable) -> Option<String> {
     let trains: Vec<Option<Hslm>> = cases.iter().map(|c| c.facts.hslm).collect();
-    let first = cases.iter().find(|c| c.facts.hslm.is_some())?.model().ok()?;
-    let first = first.case();
     let mut s = String::from("\n## EN 1991-2 dynamic analysis\n\n");
+    let first = match cases.iter().find(|c| c.facts.hslm.is_some())?.model() {
+        Ok(model) => model,
+        Err(e) => return Some(format!("{s}{e}\n")),
+    };
+    let first = first.case();
     s.push_str(&bridge_paragraph(first));
     s.push_str(&figure_6_9(study, cases, first));
     let speed = |r: usize| cases[r].facts.speed_m_per_s * 3.6;

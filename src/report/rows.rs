@@ -1,10 +1,8 @@
-//! What the peak table keeps of each finished case: its row's numbers, not its
-//! [`CasePeaks`].
-//!
-//! A run turns each outcome into a [`CaseRow`] as its case ends and drops the outcome
-//! (its record is in the journal). A row is about 0.4 KB against 2.5 KB for the outcome:
-//! at the 100,000-case limit that is 40 MB instead of 250 MB held to the end of the run
-//! (`docs/benchmarks.md`, "Memory at the case limit").
+//! The peak table filled a case at a time as a run's cases end ([`TableRows`]), from
+//! each case's row of numbers ([`CaseRow`]): `vtb run` holds the table once and no
+//! outcome, each outcome (about 2.5 KB with its [`CasePeaks`]) dropped once its row is
+//! filled and its record is in the journal (`docs/benchmarks.md`, "Memory at the case
+//! limit"). `vtb merge` and `--resume` still read their records whole.
 
 use super::number::round_time_s;
 use super::table::{ColumnData, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, WINDOW_END, WINDOW_START};
@@ -20,7 +18,8 @@ const PER_POINT: usize = 3;
 /// smallest contact force over its wheels (kN).
 const PER_VEHICLE: usize = 4;
 
-/// One case's row of the peak table, as numbers; `NaN` where a cell is empty.
+/// One case's row of the peak table, as numbers (`NaN` where a cell is empty): what
+/// [`TableRows::add`] copies into the table's columns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseRow {
     /// The case's position in the study's expansion order.

@@ -193,16 +193,21 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
             })
             .collect()
     };
-    let ok = table.texts("status").map(|s| s.to_vec()).unwrap_or_default();
+    let ok = table.texts("status").unwrap_or(&[]);
     let mut groups: Vec<(Vec<String>, Vec<usize>)> = vec![];
+    // Each group found through a map, not a scan: a study has up to 100,000 rows.
+    let mut group_of: std::collections::HashMap<Vec<String>, usize> = Default::default();
     for r in 0..table.n_rows() {
-        if ok.get(r).cloned().flatten().as_deref() != Some(super::table::STATUS_OK) {
+        if ok.get(r).and_then(|s| s.as_deref()) != Some(super::table::STATUS_OK) {
             continue;
         }
         let k = key(r);
-        match groups.iter_mut().find(|(g, _)| *g == k) {
-            Some((_, rows)) => rows.push(r),
-            None => groups.push((k, vec![r])),
+        match group_of.get(&k) {
+            Some(&g) => groups[g].1.push(r),
+            None => {
+                group_of.insert(k.clone(), groups.len());
+                groups.push((k, vec![r]));
+            }
         }
     }
     // Each row named by its parameters, `name=value, ...`, for bounds and messages.

@@ -44,6 +44,9 @@ struct PartFile {
     synced: Instant,
     /// Where each line written whole is, in writing order.
     lines: Vec<LineAt>,
+    /// The lines that could not be written (a full disk), by case index: kept here so
+    /// that the finished run's `outcomes.jsonl` still has every case.
+    unwritten: Vec<(usize, Vec<u8>)>,
 }
 
 impl Journal {
@@ -54,7 +57,7 @@ impl Journal {
         let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis());
         let path = dir.join(format!("part-{stamp}-{}.jsonl", std::process::id()));
         let file = OpenOptions::new().create_new(true).append(true).open(&path)?;
-        Ok(Self { path, file: Mutex::new(PartFile { file, synced: Instant::now(), lines: vec![] }) })
+        Ok(Self { path, file: Mutex::new(PartFile { file, synced: Instant::now(), lines: vec![], unwritten: vec![] }) })
     }
 
     pub fn path(&self) -> &Path {
@@ -72,8 +75,17 @@ impl Journal {
         let part = &mut *guard;
         // The file's length, not a running count: a write cut short by a full disk
         // leaves part of a line, and the lines after it start where the file ends.
-        let offset = part.file.metadata()?.len();
-        part.file.write_all(&line)?;
+        let written = part.file.metadata().map(|m| m.len()).and_then(|offset| {
+            part.file.write_all(&line)?;
+            Ok(offset)
+        });
+        let offset = match written {
+            Ok(offset) => offset,
+            Err(e) => {
+                part.unwritten.push((case.index, line));
+                return Err(e);
+            }
+        };
         part.lines.push(LineAt { case_index, length, offset });
         if part.synced.elapsed() >= SYNC_INTERVAL {
             part.file.sync_data()?;
@@ -90,23 +102,29 @@ impl Journal {
 
     /// Copies the line this run recorded for each case of `indices` (the last one, if a
     /// case was recorded twice), in that order, to `out`: the records of a finished run,
-    /// read back from the part file one at a time instead of held in memory. Returns how
-    /// many of the cases have no line (their recording failed).
+    /// read back from the part file one at a time instead of held in memory (a line that
+    /// could not be written is taken from memory). Returns how many of the cases this
+    /// run never recorded.
     pub fn copy_records(
         &self,
         indices: impl IntoIterator<Item = usize>,
         out: &mut dyn Write,
     ) -> std::io::Result<usize> {
         use std::io::{Read, Seek, SeekFrom};
-        let mut lines = {
+        let (mut lines, unwritten) = {
             let guard = self.file.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-            guard.lines.clone()
+            let unwritten: HashMap<usize, Vec<u8>> = guard.unwritten.iter().cloned().collect();
+            (guard.lines.clone(), unwritten)
         };
         // Stable: of two lines of one case, the later stays last.
         lines.sort_by_key(|l| l.case_index);
         let mut file = File::open(&self.path)?;
         let (mut missing, mut line) = (0, vec![]);
         for index in indices {
+            if let Some(held) = unwritten.get(&index) {
+                out.write_all(held)?;
+                continue;
+            }
             let end = lines.partition_point(|l| (l.case_index as usize) <= index);
             match lines[..end].last() {
                 Some(l) if l.case_index as usize == index => {
@@ -152,6 +170,18 @@ pub fn read_records(folder: &StudyFolder, finished: bool) -> std::io::Result<(Ha
         }
     }
     Ok((records, unusable))
+}
+
+/// Removes the part files of `folder` but `keep` (a resumed run's own, once it holds
+/// every case the others did).
+pub fn remove_other_parts(folder: &StudyFolder, keep: &Path) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(folder.progress_dir())? {
+        let path = entry?.path();
+        if is_part_file(&path) && path != keep {
+            std::fs::remove_file(&path)?;
+        }
+    }
+    Ok(())
 }
 
 /// Removes the part files of `folder` (after the full table is written), and their

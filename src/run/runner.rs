@@ -234,7 +234,9 @@ pub fn run_batches_into(
             let t0 = std::time::Instant::now();
             let results = guarded(&group);
             let solve_s = t0.elapsed().as_secs_f64() / group.len() as f64;
+            let mut handed = 0;
             for (&i, result) in batch.iter().zip(results) {
+                handed += 1;
                 let outcome = CaseOutcome { index: cases[i].index, result, solve_s };
                 if let Some(j) = options.journal
                     && let Err(e) = j.record(&cases[i], &outcome)
@@ -246,8 +248,8 @@ pub fn run_batches_into(
                 }
                 finished(i, outcome);
             }
-            n_finished.fetch_add(batch.len(), Ordering::SeqCst);
-            bar.inc(batch.len() as u64);
+            n_finished.fetch_add(handed, Ordering::SeqCst);
+            bar.inc(handed as u64);
         })
     });
     bar.finish_and_clear();
