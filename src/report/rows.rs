@@ -167,11 +167,6 @@ fn numbers_of(p: &CasePeaks, dt: f64) -> Box<[f64]> {
     numbers.into_boxed_slice()
 }
 
-/// The table of `cases` (of `study`) filled with `outcomes` ([`TableRows::filled_with`]).
-pub fn filled(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> FilledTable {
-    TableRows::filled_with(study, cases, outcomes).finish(study, cases)
-}
-
 /// A study's peak table filled a case at a time, as cases end, in any order: a run holds
 /// the table's own columns and no outcome ([`TableRows::finish`] makes the table).
 #[derive(Debug)]

@@ -113,7 +113,7 @@ impl PeakTable {
     /// extra bridge point and per vehicle of a train), `status`, `message`, the peak times
     /// ([`super::rows::TableRows`], which a run fills as its cases end).
     pub fn from_outcomes(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
-        super::rows::filled(study, cases, outcomes).table
+        super::rows::TableRows::filled_with(study, cases, outcomes).finish(study, cases).table
     }
 
     pub fn n_rows(&self) -> usize {
