@@ -192,3 +192,51 @@ fn a_second_run_into_a_busy_folder_is_refused() {
     assert_eq!(status.code(), Some(0), "the first run was not disturbed");
     assert!(out.join("peaks.csv").exists());
 }
+
+#[test]
+fn a_resume_indexes_the_records_and_reads_each_case_s_last_one() {
+    // What `--resume` reads, without holding the records: the index of the folder's
+    // records by fingerprint, the last one of a case winning (part files after the
+    // finished run's outcomes.jsonl, in their order; lines in file order), and lines cut
+    // short or edited counted as unusable.
+    use vtb::report::{CaseRecord, StudyFolder};
+    use vtb::response::CaseOutcome;
+    use vtb::run::journal::{Journal, index_records};
+    let dir = scratch("index");
+    let study = vtb::study::Study::from_text(Path::new("interrupt.toml"), &study_text()).unwrap();
+    let (a, b, c) = (&study.cases[0], &study.cases[1], &study.cases[2]);
+    let outcome = |c: &vtb::study::StudyCase, solve_s: f64| CaseOutcome {
+        index: c.index,
+        result: Err(format!("solved in {solve_s} s")),
+        solve_s,
+    };
+    let folder = StudyFolder::new(dir.join("out"));
+    std::fs::create_dir_all(folder.root()).unwrap();
+    folder.write_outcomes([CaseRecord::of(b, &outcome(b, 9.0)), CaseRecord::of(c, &outcome(c, 5.0))]).unwrap();
+    let journal = Journal::create(&folder).unwrap();
+    for (case, t) in [(a, 1.0), (b, 2.0), (a, 3.0)] {
+        journal.record(case, &outcome(case, t)).unwrap();
+    }
+    journal.sync().unwrap();
+    // A line cut short, and a line edited by hand (a digit added to its time).
+    let whole = serde_json::to_string(&CaseRecord::of(a, &outcome(a, 4.0))).unwrap();
+    let edited = whole.replacen("\"solve_s\":4", "\"solve_s\":45", 1);
+    assert_ne!(edited, whole);
+    use std::io::Write;
+    let mut part = std::fs::OpenOptions::new().append(true).open(journal.path()).unwrap();
+    write!(part, "{edited}\n{}", &whole[..whole.len() / 2]).unwrap();
+    drop(part);
+
+    let fingerprint = |c| vtb::study::fingerprint::case_fingerprint(c);
+    let mut index = index_records(&folder, true).unwrap();
+    assert_eq!((index.len(), index.unusable), (3, 2));
+    assert_eq!(index.read(&fingerprint(a)).map(|r| r.solve_s), Some(3.0));
+    assert_eq!(index.read(&fingerprint(b)).map(|r| r.solve_s), Some(2.0), "the part file after outcomes.jsonl");
+    assert_eq!(index.read(&fingerprint(c)).map(|r| r.solve_s), Some(5.0));
+    assert!(index.read(&fingerprint(&study.cases[3])).is_none());
+    // Without the finished run's records: the part file alone.
+    let mut index = index_records(&folder, false).unwrap();
+    assert_eq!((index.len(), index.unusable), (2, 2));
+    assert_eq!(index.read(&fingerprint(b)).map(|r| r.solve_s), Some(2.0));
+    assert!(index.read(&fingerprint(c)).is_none());
+}

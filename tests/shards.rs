@@ -143,6 +143,33 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("are not shards of one study"), "{err}");
+
+    // A part whose records are another study's (its outcomes.jsonl replaced; each record
+    // is whole and checked, but of another model): refused, naming its first case.
+    let copy_of_part_1 = |name: &str| {
+        let to = dir.join(name);
+        std::fs::create_dir_all(&to).unwrap();
+        std::fs::copy(Path::new(&parts[1]).join("manifest.json"), to.join("manifest.json")).unwrap();
+        to
+    };
+    let swapped = copy_of_part_1("swapped");
+    std::fs::copy(Path::new(&foreign[1]).join("outcomes.jsonl"), swapped.join("outcomes.jsonl")).unwrap();
+    let o = merge(&[parts[0].clone(), swapped.display().to_string(), parts[2].clone()], &dir.join("m4"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("the record of case speed_ms=22 is of another model"), "{err}");
+    assert!(!dir.join("m4/peaks.csv").exists());
+
+    // A record edited by hand fails its checksum: the part cannot be used, its cases are
+    // missing.
+    let edited = copy_of_part_1("edited");
+    let text = std::fs::read_to_string(Path::new(&parts[1]).join("outcomes.jsonl")).unwrap();
+    let at = text.find("\"solve_s\":").unwrap() + "\"solve_s\":".len();
+    std::fs::write(edited.join("outcomes.jsonl"), format!("{}9{}", &text[..at], &text[at..])).unwrap();
+    let o = merge(&[parts[0].clone(), edited.display().to_string(), parts[2].clone()], &dir.join("m5"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("fails its checksum") && err.contains("2 cases are in no part"), "{err}");
 }
 
 #[test]

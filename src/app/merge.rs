@@ -13,11 +13,13 @@ use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// One shard's folder as `vtb merge` reads it.
+/// One shard's folder as `vtb merge` reads it. Its records are read as they are needed,
+/// one at a time: at the case limit they are hundreds of MB.
 struct Part {
     folder: StudyFolder,
     manifest: Manifest,
-    records: Vec<CaseRecord>,
+    /// Records in its `outcomes.jsonl`, each checked.
+    cases: usize,
 }
 
 impl Part {
@@ -40,8 +42,8 @@ fn read_part(dir: &Path) -> Result<Part> {
         bail!("{}: no outcomes.jsonl and manifest.json: {hint}", dir.display());
     }
     let manifest = folder.read_manifest()?;
-    let records = folder.read_outcomes().map_err(|e| e.context("run that shard again"))?;
-    Ok(Part { folder, manifest, records })
+    let cases = folder.for_each_outcome(|_| Ok(())).map_err(|e| e.context("run that shard again"))?;
+    Ok(Part { folder, manifest, cases })
 }
 
 /// Names of the cases at `indices`, at most 20 of them.
@@ -110,15 +112,28 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
     }
 
-    // Every case exactly once.
-    let mut found: Vec<Vec<(usize, &CaseRecord)>> = vec![vec![]; study.cases.len()];
+    // Every case exactly once. The parts' records are read one by one; each case's first
+    // record fills its row, of the model the study gives it.
+    let mut rows = TableRows::new(&study, &study.cases);
+    let mut found: Vec<Vec<usize>> = vec![vec![]; study.cases.len()];
+    let mut of_another_model: Option<String> = None;
     for (k, p) in parts.iter().enumerate() {
-        for r in &p.records {
+        p.folder.for_each_outcome(|r: CaseRecord| {
             let Some(slot) = found.get_mut(r.case_index) else {
                 bail!("{}: case index {} is beyond the study's {} cases", p.dir(), r.case_index, study.cases.len());
             };
-            slot.push((k, r));
-        }
+            slot.push(k);
+            let c = &study.cases[r.case_index];
+            if slot.len() > 1 {
+                // A mistake in the folders given: reported with the others below.
+            } else if r.fingerprint != case_fingerprint(c) {
+                of_another_model
+                    .get_or_insert_with(|| format!("{}: the record of case {} is of another model", p.dir(), c.name));
+            } else {
+                rows.add(c, &r.outcome(c.index));
+            }
+            Ok(())
+        })?;
     }
     let missing: Vec<usize> = (0..found.len()).filter(|&i| found[i].is_empty()).collect();
     let doubled: Vec<usize> = (0..found.len()).filter(|&i| found[i].len() > 1).collect();
@@ -128,7 +143,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             why.push(format!("{} cases are in no part: {}", missing.len(), name_cases(&study, &missing)));
         }
         for &i in doubled.iter().take(20) {
-            let where_: Vec<String> = found[i].iter().map(|(k, _)| parts[*k].dir().to_string()).collect();
+            let where_: Vec<String> = found[i].iter().map(|&k| parts[k].dir().to_string()).collect();
             why.push(format!("case {} is in {}", study.cases[i].name, where_.join(" and ")));
         }
         let message = format!("cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
@@ -144,18 +159,10 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         return Ok(ExitCode::from(code));
     }
-    let outcomes: Vec<crate::response::CaseOutcome> = study
-        .cases
-        .iter()
-        .zip(&found)
-        .map(|(c, f)| {
-            let r = f[0].1;
-            if r.fingerprint != case_fingerprint(c) {
-                bail!("{}: the record of case {} is of another model", parts[f[0].0].dir(), c.name);
-            }
-            Ok(r.outcome(c.index))
-        })
-        .collect::<Result<_>>()?;
+    drop(found);
+    if let Some(message) = of_another_model {
+        bail!(message);
+    }
 
     let folder = StudyFolder::new(out);
     create_out_dir(folder.root())?;
@@ -171,11 +178,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         merged_from: Some(
             parts
                 .iter()
-                .map(|p| MergedPart {
-                    cases: p.records.len(),
-                    dir: p.dir().to_string(),
-                    shard: p.manifest.shard.clone(),
-                })
+                .map(|p| MergedPart { cases: p.cases, dir: p.dir().to_string(), shard: p.manifest.shard.clone() })
                 .collect(),
         ),
     };
@@ -185,14 +188,6 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
-    let verdict = write_results(
-        &folder,
-        &study,
-        &study.cases,
-        TableRows::filled_with(&study, &study.cases, &outcomes),
-        &facts,
-        args,
-        lock_warning.into_iter().collect(),
-    )?;
+    let verdict = write_results(&folder, &study, &study.cases, rows, &facts, args, lock_warning.into_iter().collect())?;
     report_verdict(verdict, args, facts.wall_s)
 }

@@ -271,13 +271,14 @@ fn resumed(
     rows: &mut TableRows,
     quiet: bool,
 ) -> Result<(usize, Vec<StudyCase>, Option<String>)> {
-    let (records, torn) = journal::read_records(folder, true)
+    let mut records = journal::index_records(folder, true)
         .with_context(|| format!("cannot read {}", folder.progress_dir().display()))?;
+    let torn = records.unusable;
     let (mut done, mut todo, mut first_error) = (0, vec![], None);
     let mut reused: std::collections::HashSet<String> = Default::default();
     for c in cases {
         let fingerprint = crate::study::fingerprint::case_fingerprint(c);
-        match records.get(&fingerprint) {
+        match records.read(&fingerprint) {
             Some(r) => {
                 reused.insert(fingerprint);
                 let outcome = r.outcome(c.index);

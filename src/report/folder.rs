@@ -105,21 +105,36 @@ impl StudyFolder {
     }
 
     /// The records of a finished run, in its cases' order; a record that fails its
-    /// checksum is refused.
+    /// checksum is refused. At the case limit they are hundreds of MB: a caller that
+    /// needs one at a time reads them with [`StudyFolder::for_each_outcome`].
     pub fn read_outcomes(&self) -> Result<Vec<CaseRecord>> {
-        let path = self.outcomes();
-        let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
-        let records = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| {
-                serde_json::from_str(l).with_context(|| format!("{}:{}: not a case record", path.display(), i + 1))
-            })
-            .collect::<Result<Vec<CaseRecord>>>()?;
-        if let Some(r) = records.iter().find(|r| !r.verified()) {
-            bail!("{}: the record of case {} fails its checksum (edited or damaged)", path.display(), r.case);
-        }
+        let mut records = vec![];
+        self.for_each_outcome(|r| {
+            records.push(r);
+            Ok(())
+        })?;
         Ok(records)
+    }
+
+    /// Hands the records of a finished run to `each`, one by one in the file's order,
+    /// and counts them; stops at the first line that is not a record, or whose record
+    /// fails its checksum, or at the first error of `each`.
+    pub fn for_each_outcome(&self, mut each: impl FnMut(CaseRecord) -> Result<()>) -> Result<usize> {
+        use std::io::BufRead;
+        let path = self.outcomes();
+        let file = std::fs::File::open(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let mut count = 0;
+        for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+            let line = line.with_context(|| format!("cannot read {}", path.display()))?;
+            let record: CaseRecord = serde_json::from_str(&line)
+                .with_context(|| format!("{}:{}: not a case record", path.display(), i + 1))?;
+            if !record.verified() {
+                bail!("{}: the record of case {} fails its checksum (edited or damaged)", path.display(), record.case);
+            }
+            each(record)?;
+            count += 1;
+        }
+        Ok(count)
     }
 
     /// Writes the records of a finished run, one JSON line each, whole or not at all.

@@ -145,31 +145,81 @@ fn is_part_file(path: &Path) -> bool {
     path.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("part-") && n.ends_with(".jsonl"))
 }
 
-/// What the part files of `folder` and, with `finished`, the records of a finished run
-/// there hold, by case fingerprint (the last record of a case wins), and how many lines
-/// could not be used: cut short by a kill, or failing their checksum.
-pub fn read_records(folder: &StudyFolder, finished: bool) -> std::io::Result<(HashMap<String, CaseRecord>, usize)> {
-    let mut records = HashMap::new();
-    let mut unusable = 0;
-    let mut files: Vec<PathBuf> = Some(folder.outcomes()).filter(|f| finished && f.exists()).into_iter().collect();
+/// Where the usable records of a folder are (its part files and, for a finished run, its
+/// `outcomes.jsonl`), by case fingerprint: the last record of a case wins. The records
+/// themselves are read again one at a time as their cases are resumed
+/// ([`RecordIndex::read`]): at the 100,000-case limit they are hundreds of MB, and a
+/// resume must fit in the memory of a run.
+#[derive(Debug)]
+pub struct RecordIndex {
+    files: Vec<File>,
+    /// Per fingerprint: the file, the line's length and its offset.
+    lines: HashMap<String, (u32, u32, u64)>,
+    /// Lines that could not be used: cut short by a kill, or failing their checksum.
+    pub unusable: usize,
+}
+
+impl RecordIndex {
+    /// Usable records, one per case fingerprint.
+    pub fn len(&self) -> usize {
+        self.lines.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lines.is_empty()
+    }
+
+    /// The record of the case with `fingerprint`, if the folder has a usable one. A line
+    /// that no longer reads as the record it was (a file changed since it was indexed)
+    /// counts as none: its case runs again.
+    pub fn read(&mut self, fingerprint: &str) -> Option<CaseRecord> {
+        use std::io::{Read, Seek, SeekFrom};
+        let &(file, length, offset) = self.lines.get(fingerprint)?;
+        let file = self.files.get_mut(file as usize)?;
+        let mut line = vec![0; length as usize];
+        file.seek(SeekFrom::Start(offset)).ok()?;
+        file.read_exact(&mut line).ok()?;
+        let record: CaseRecord = serde_json::from_slice(line.strip_suffix(b"\n").unwrap_or(&line)).ok()?;
+        (record.verified() && record.fingerprint == fingerprint).then_some(record)
+    }
+}
+
+/// The [`RecordIndex`] of the part files of `folder` and, with `finished`, of the records
+/// of a finished run there. Each file is read line by line.
+pub fn index_records(folder: &StudyFolder, finished: bool) -> std::io::Result<RecordIndex> {
+    use std::io::{BufRead, BufReader};
+    let mut paths: Vec<PathBuf> = Some(folder.outcomes()).filter(|f| finished && f.exists()).into_iter().collect();
     if let Ok(entries) = std::fs::read_dir(folder.progress_dir()) {
         let mut parts: Vec<PathBuf> =
             entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| is_part_file(p)).collect();
         parts.sort();
-        files.extend(parts);
+        paths.extend(parts);
     }
-    for file in files {
-        let text = std::fs::read(&file)?;
-        for line in text.split(|&b| b == b'\n').filter(|l| !l.is_empty()) {
-            match serde_json::from_slice::<CaseRecord>(line) {
-                Ok(r) if r.verified() => {
-                    records.insert(r.fingerprint.clone(), r);
-                }
-                _ => unusable += 1,
+    let mut index = RecordIndex { files: vec![], lines: HashMap::new(), unusable: 0 };
+    for path in paths {
+        let file_number = u32::try_from(index.files.len()).map_err(std::io::Error::other)?;
+        let mut reader = BufReader::new(File::open(&path)?);
+        let (mut offset, mut line) = (0u64, vec![]);
+        loop {
+            line.clear();
+            let read = reader.read_until(b'\n', &mut line)?;
+            if read == 0 {
+                break;
             }
+            let text = line.strip_suffix(b"\n").unwrap_or(&line);
+            if !text.is_empty() {
+                match (serde_json::from_slice::<CaseRecord>(text), u32::try_from(read)) {
+                    (Ok(r), Ok(length)) if r.verified() => {
+                        index.lines.insert(r.fingerprint, (file_number, length, offset));
+                    }
+                    _ => index.unusable += 1,
+                }
+            }
+            offset += read as u64;
         }
+        index.files.push(reader.into_inner());
     }
-    Ok((records, unusable))
+    Ok(index)
 }
 
 /// Removes the part files of `folder` but `keep` (a resumed run's own, once it holds
