@@ -82,13 +82,29 @@ impl PairProduct {
     /// `m` entries of each row of a wider block). Each column as [`PairProduct::mul_add`]
     /// on it alone, bit for bit.
     pub fn mul_add_many(&self, xa: &[f64], xb: &[f64], m: usize, y: &mut [f64], y_stride: usize) {
+        self.many::<false>(xa, xb, m, y, y_stride);
+    }
+
+    /// `y_c = A xa_c + B xb_c` for `m <= MAX_COLUMNS` columns, laid out as in
+    /// [`PairProduct::mul_add_many`], and the other `y_stride - m` entries of each row of
+    /// `y` set to zero: a block filled in one pass instead of zeroed first and then
+    /// added to. Each column as `mul_add_many` gives it on zeros, bit for bit.
+    ///
+    /// A row's own entries are first written at its end (the rows before it add only to
+    /// their own columns `j < i`), and every later row adds to them; so each row can be
+    /// set, `0 + Σ`, where `mul_add_many` adds to it.
+    pub fn write_many(&self, xa: &[f64], xb: &[f64], m: usize, y: &mut [f64], y_stride: usize) {
+        self.many::<true>(xa, xb, m, y, y_stride);
+    }
+
+    fn many<const SET: bool>(&self, xa: &[f64], xb: &[f64], m: usize, y: &mut [f64], y_stride: usize) {
         let n = self.order();
         assert!(xa.len() == n * m && xb.len() == n * m, "{m} columns of {n}");
         assert!(y_stride >= m && y.len() >= n * y_stride, "y holds {m} columns of {n} at stride {y_stride}");
         macro_rules! dispatch {
             ($($k:literal)*) => {
                 match m {
-                    $($k => self.kernel::<$k>(xa, xb, y, y_stride),)*
+                    $($k => self.kernel::<$k, SET>(xa, xb, y, y_stride),)*
                     _ => panic!("a pair product takes 1 to {MAX_COLUMNS} columns, not {m}"),
                 }
             };
@@ -96,7 +112,7 @@ impl PairProduct {
         dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     }
 
-    fn kernel<const M: usize>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
+    fn kernel<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
         for (i, &[start, split, end]) in self.rows.iter().enumerate() {
             let sa: [f64; M] = xa[i * M..i * M + M].try_into().expect("M values");
             let sb: [f64; M] = xb[i * M..i * M + M].try_into().expect("M values");
@@ -116,9 +132,13 @@ impl PairProduct {
                 }
             }
             let (da, db) = (self.diag_a[i], self.diag_b[i]);
-            let yi = &mut y[i * stride..i * stride + M];
+            let (yi, rest) = y[i * stride..(i + 1) * stride].split_at_mut(M);
             for c in 0..M {
-                yi[c] += da * sa[c] + db * sb[c] + (acc[0][c] + acc[1][c]);
+                let start = if SET { 0.0 } else { yi[c] };
+                yi[c] = start + (da * sa[c] + db * sb[c] + (acc[0][c] + acc[1][c]));
+            }
+            if SET {
+                rest.fill(0.0);
             }
         }
     }
@@ -147,6 +167,25 @@ mod tests {
             }
         }
         (a, b)
+    }
+
+    #[test]
+    fn a_written_block_is_the_product_added_to_zeros() {
+        let n = 33;
+        let (a, b) = pair(n);
+        let product = PairProduct::new(&a, &b);
+        for (m, stride) in [(1, 1), (1, 5), (3, 7), (16, 20)] {
+            let xa: Vec<f64> = (0..n * m).map(|k| ((k * 11) % 17) as f64 / 3.0 - 2.3).collect();
+            let xb: Vec<f64> = (0..n * m).map(|k| ((k * 3) % 13) as f64 / 5.0 - 1.1).collect();
+            let mut added = vec![0.0; n * stride];
+            product.mul_add_many(&xa, &xb, m, &mut added, stride);
+            // Whatever the block held before: NaNs, and a negative zero.
+            let mut written = vec![f64::NAN; n * stride];
+            written[0] = -0.0;
+            product.write_many(&xa, &xb, m, &mut written, stride);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&written), bits(&added), "{m} columns at stride {stride}");
+        }
     }
 
     #[test]

@@ -166,10 +166,8 @@ impl CoupledStep {
     /// solves with them. The same bits as the product case by case.
     pub fn load_track_rhs_products(&mut self, product: &PairProduct, ha: &[f64], hv: &[f64]) {
         let l = self.block_layout;
-        // One fill of the whole block (a fill per row is a call per row), influence
-        // columns included: `sweep_loaded` needs them zero.
-        self.block.fill(0.0);
-        product.mul_add_many(ha, hv, l.cases, &mut self.block, l.width());
+        // The influence columns are zeroed in the same pass: `sweep_loaded` needs them so.
+        product.write_many(ha, hv, l.cases, &mut self.block, l.width());
     }
 
     /// As [`CoupledStep::solve_batch`], with the cases' right-hand sides already in

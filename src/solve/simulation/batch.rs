@@ -109,9 +109,14 @@ pub(super) fn time_loop_batch(
         for ((c, s), kn) in cases.iter().zip(&states).zip(&mut known) {
             c.known_parts(t_solve, dt, s, kn);
         }
-        interleave(&known, |k| &k.ha, &mut ha);
-        interleave(&known, |k| &k.hv, &mut hv);
-        step.load_track_rhs_products(&lead.rhs_product, &ha, &hv);
+        if let [one] = known.as_slice() {
+            // One case: its histories are already the product's columns.
+            step.load_track_rhs_products(&lead.rhs_product, &one.ha, &one.hv);
+        } else {
+            interleave(&known, |k| &k.ha, &mut ha);
+            interleave(&known, |k| &k.hv, &mut hv);
+            step.load_track_rhs_products(&lead.rhs_product, &ha, &hv);
+        }
         let known = &known;
         let mut outs = next.iter_mut().map(|nx| StepOutputs {
             track: &mut nx.q,
