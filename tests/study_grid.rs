@@ -80,7 +80,7 @@ values = [20, 30, 40]
 "
     );
     let s = study(&text).unwrap();
-    let names: Vec<&str> = s.cases.iter().map(|c| c.name.as_str()).collect();
+    let names: Vec<&str> = s.cases.iter().map(|c| &*c.name).collect();
     assert_eq!(
         names,
         ["a speed_ms=20", "a speed_ms=30", "a speed_ms=40", "b speed_ms=20", "b speed_ms=30", "b speed_ms=40"]

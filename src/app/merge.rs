@@ -49,7 +49,7 @@ fn read_part(dir: &Path) -> Result<Part> {
 /// Names of the cases at `indices`, at most 20 of them.
 fn name_cases(study: &Study, indices: &[usize]) -> String {
     let mut names: Vec<String> =
-        indices.iter().take(20).map(|&i| study.cases.get(i).map_or(i.to_string(), |c| c.name.clone())).collect();
+        indices.iter().take(20).map(|&i| study.cases.get(i).map_or(i.to_string(), |c| c.name.to_string())).collect();
     if indices.len() > 20 {
         names.push(format!("and {} more", indices.len() - 20));
     }

@@ -16,8 +16,8 @@ const SEGMENT_M: f64 = 1024.0;
 
 pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<ExitCode> {
     let study = load(path, false)?;
-    let Some(c) = study.cases.iter().find(|c| c.name == which || c.index.to_string() == which) else {
-        let hint = crate::study::source::did_you_mean(which, study.cases.iter().map(|c| c.name.as_str()));
+    let Some(c) = study.cases.iter().find(|c| &*c.name == which || c.index.to_string() == which) else {
+        let hint = crate::study::source::did_you_mean(which, study.cases.iter().map(|c| &*c.name));
         bail!("{}: no case `{which}`{hint}", path.display());
     };
     let model = c.model().map_err(anyhow::Error::msg)?;

@@ -13,9 +13,9 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     let study = load(path, false)?;
     let mut chosen = vec![];
     for w in which {
-        let Some(c) = study.cases.iter().find(|c| &c.name == w || c.index.to_string() == *w) else {
-            let names: Vec<&str> = study.cases.iter().take(10).map(|c| c.name.as_str()).collect();
-            let hint = crate::study::source::did_you_mean(w, study.cases.iter().map(|c| c.name.as_str()));
+        let Some(c) = study.cases.iter().find(|c| *c.name == **w || c.index.to_string() == *w) else {
+            let names: Vec<&str> = study.cases.iter().take(10).map(|c| &*c.name).collect();
+            let hint = crate::study::source::did_you_mean(w, study.cases.iter().map(|c| &*c.name));
             bail!("{}: no case `{w}`{hint} (cases are named like: {})", path.display(), names.join(", "));
         };
         chosen.push(c);
@@ -51,7 +51,7 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     let cases: Vec<CaseHistory> = results
         .iter()
         .filter_map(|(name, r)| {
-            Some(CaseHistory { label: name.clone(), histories: r.histories.as_ref()?, peaks: &r.peaks })
+            Some(CaseHistory { label: name.to_string(), histories: r.histories.as_ref()?, peaks: &r.peaks })
         })
         .collect();
     let stem = if chosen.len() == 1 { format!("{}_", stems[0]) } else { String::new() };

@@ -2,7 +2,7 @@
 //! touches polars.
 
 use super::atomic::{with_suffix, write_atomically};
-use super::table::{ColumnData, Numbers, PeakTable};
+use super::table::{ColumnData, Interner, Numbers, PeakTable};
 use polars::prelude::*;
 use std::path::Path;
 
@@ -24,7 +24,9 @@ fn frame_of_rows(table: &PeakTable, rows: std::ops::Range<usize>) -> PolarsResul
         .map(|(name, data)| match data {
             ColumnData::Index(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
             ColumnData::Number(v) => Column::new(name.as_str().into(), v.slice(rows.clone()).collect::<Vec<_>>()),
-            ColumnData::Text(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
+            ColumnData::Text(v) => {
+                Column::new(name.as_str().into(), v[rows.clone()].iter().map(Option::as_deref).collect::<Vec<_>>())
+            }
         })
         .collect();
     DataFrame::new_infer_height(columns)
@@ -46,7 +48,10 @@ pub fn from_frame(df: &DataFrame) -> PolarsResult<PeakTable> {
         let data = match c.dtype() {
             DataType::UInt64 => ColumnData::Index(c.u64()?.iter().map(|v| v.unwrap_or(0)).collect()),
             DataType::Int64 => ColumnData::Index(c.i64()?.iter().map(|v| v.unwrap_or(0) as u64).collect()),
-            DataType::String => ColumnData::Text(c.str()?.iter().map(|v| v.map(str::to_string)).collect()),
+            DataType::String => {
+                let mut interned = Interner::default();
+                ColumnData::Text(c.str()?.iter().map(|v| v.map(|v| interned.text(v))).collect())
+            }
             DataType::Null => ColumnData::Number(Numbers::empty(c.len())),
             _ => ColumnData::Number(c.cast(&DataType::Float64)?.f64()?.iter().collect()),
         };
@@ -170,7 +175,10 @@ mod tests {
         PeakTable {
             columns: vec![
                 ("case_index".into(), ColumnData::Index((0..n as u64).collect())),
-                ("case".into(), ColumnData::Text((0..n).map(|i| (i % 7 != 3).then(|| format!("c{i}"))).collect())),
+                (
+                    "case".into(),
+                    ColumnData::Text((0..n).map(|i| (i % 7 != 3).then(|| format!("c{i}").into())).collect()),
+                ),
                 (
                     "bridge_acc_ms2".into(),
                     ColumnData::Number((0..n).map(|i| (i % 5 != 0).then(|| i as f64 / 3.0)).collect()),

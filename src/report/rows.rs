@@ -5,7 +5,9 @@
 //! limit"). `vtb merge` and `--resume` still read their records whole.
 
 use super::number::round_time_s;
-use super::table::{ColumnData, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, WINDOW_END, WINDOW_START};
+use super::table::{
+    ColumnData, Interner, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, Text, WINDOW_END, WINDOW_START,
+};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::response::{CaseOutcome, CasePeaks, Extremes};
 use crate::study::{Study, StudyCase};
@@ -183,8 +185,10 @@ pub struct TableRows {
     /// The [`PER_VEHICLE`] columns of each vehicle, as many as the most any case has.
     vehicles: Vec<[Numbers; PER_VEHICLE]>,
     /// `None` for a case not (yet) run.
-    status: Vec<Option<String>>,
-    message: Vec<Option<String>>,
+    status: Vec<Option<Text>>,
+    message: Vec<Option<Text>>,
+    /// The status and message texts, each once: most rows share theirs.
+    texts: Interner,
     /// Rows in which rigid contact did not hold.
     contact_lost: Vec<bool>,
     /// Sum of the cases' simulation times (s).
@@ -239,6 +243,7 @@ impl TableRows {
             vehicles: vec![],
             status: vec![None; n],
             message: vec![None; n],
+            texts: Interner::default(),
             contact_lost: vec![false; n],
             solver_time_s: 0.0,
         }
@@ -291,8 +296,8 @@ impl TableRows {
             }
             (false, error) => (STATUS_FAILED, error.unwrap_or_default().to_string()),
         };
-        self.status[r] = Some(status.to_string());
-        self.message[r] = Some(message);
+        self.status[r] = Some(self.texts.text(status));
+        self.message[r] = Some(self.texts.text(&message));
         self.contact_lost[r] = row.contact_lost;
         self.solver_time_s += row.solve_s;
     }
@@ -327,7 +332,8 @@ impl TableRows {
                 columns.push((format!("vehicle{k}_contact_min_kn"), ColumnData::Number(min)));
             }
         }
-        let not_run = |v: Option<String>, text: &str| Some(v.unwrap_or_else(|| text.to_string()));
+        let mut texts = self.texts;
+        let mut not_run = |v: Option<Text>, text: &str| Some(v.unwrap_or_else(|| texts.text(text)));
         let status = self.status.into_iter().map(|s| not_run(s, STATUS_FAILED)).collect();
         let message = self.message.into_iter().map(|m| not_run(m, "not run")).collect();
         columns.push(("status".into(), ColumnData::Text(status)));

@@ -41,7 +41,7 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
     }
     columns.push((
         "statistic".into(),
-        ColumnData::Text(SHOWN.iter().flat_map(|s| std::iter::repeat_n(Some(s.to_string()), n)).collect()),
+        ColumnData::Text(SHOWN.iter().flat_map(|&s| std::iter::repeat_n(Some(s.into()), n)).collect()),
     ));
     for col in PEAK_COLUMNS {
         let parts: Vec<&super::table::Numbers> =
@@ -87,7 +87,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
             .iter()
             .map(|p| match stats.column(p) {
                 Some(ColumnData::Number(v)) => v.get(r).map_or("-".to_string(), |x| x.to_string()),
-                Some(ColumnData::Text(v)) => v[r].clone().unwrap_or_default(),
+                Some(ColumnData::Text(v)) => v[r].as_deref().unwrap_or_default().to_string(),
                 _ => String::new(),
             })
             .collect();
@@ -188,7 +188,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
             .iter()
             .map(|p| match table.column(p) {
                 Some(ColumnData::Number(v)) => v.get(r).map_or(String::new(), |x| format!("{x}")),
-                Some(ColumnData::Text(v)) => v[r].clone().unwrap_or_default(),
+                Some(ColumnData::Text(v)) => v[r].as_deref().unwrap_or_default().to_string(),
                 _ => String::new(),
             })
             .collect()
@@ -213,7 +213,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
     // Each row named by its parameters, `name=value, ...`, for bounds and messages.
     let labels = groups
         .iter()
-        .map(|(k, _)| Some(others.iter().zip(k).map(|(p, v)| format!("{p}={v}")).collect::<Vec<_>>().join(", ")))
+        .map(|(k, _)| Some(others.iter().zip(k).map(|(p, v)| format!("{p}={v}")).collect::<Vec<_>>().join(", ").into()))
         .collect();
     let mut columns: Vec<(String, ColumnData)> = vec![("case".into(), ColumnData::Text(labels))];
     for p in &others {

@@ -221,7 +221,7 @@ fn describe(table: &PeakTable, i: usize) -> String {
         }
         let v = match table.column(name) {
             Some(super::table::ColumnData::Number(v)) => v.get(i).map(|x| format!("{x}")),
-            Some(super::table::ColumnData::Text(v)) => v[i].clone(),
+            Some(super::table::ColumnData::Text(v)) => v[i].as_deref().map(str::to_string),
             _ => None,
         };
         if let Some(v) = v {

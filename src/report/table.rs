@@ -10,7 +10,27 @@ use crate::study::{AxisValue, Param, Study, StudyCase};
 pub enum ColumnData {
     Index(Vec<u64>),
     Number(Numbers),
-    Text(Vec<Option<String>>),
+    Text(Vec<Option<Text>>),
+}
+
+/// A cell of words. Shared, not copied: a column holds few distinct texts (a status, an
+/// irregularity kind, a warning), and the case names are the study's own, so that at the
+/// 100,000-case limit a text column costs 16 bytes a row, not a string each.
+pub type Text = std::sync::Arc<str>;
+
+/// The same text for the same words: each distinct text of a column once.
+#[derive(Debug, Default)]
+pub struct Interner(std::collections::HashSet<Text>);
+
+impl Interner {
+    pub fn text(&mut self, words: &str) -> Text {
+        if let Some(t) = self.0.get(words) {
+            return t.clone();
+        }
+        let t: Text = words.into();
+        self.0.insert(t.clone());
+        t
+    }
 }
 
 /// A column of numbers, each cell a number or empty, in 8 bytes a cell (an
@@ -131,7 +151,7 @@ impl PeakTable {
         }
     }
 
-    pub fn texts(&self, name: &str) -> Option<&[Option<String>]> {
+    pub fn texts(&self, name: &str) -> Option<&[Option<Text>]> {
         match self.column(name)? {
             ColumnData::Text(v) => Some(v),
             _ => None,
@@ -142,7 +162,7 @@ impl PeakTable {
     pub fn case_labels(&self) -> Vec<String> {
         self.texts("case").map_or_else(
             || (0..self.n_rows()).map(|i| i.to_string()).collect(),
-            |v| v.iter().map(|s| s.clone().unwrap_or_default()).collect(),
+            |v| v.iter().map(|s| s.as_deref().unwrap_or_default().to_string()).collect(),
         )
     }
 
@@ -184,7 +204,8 @@ pub(super) fn parameter_columns(study: &Study, cases: &[StudyCase]) -> Vec<(Stri
             // Words for a named parameter of words, or a model path given words.
             let words = cases.iter().any(|c| matches!(c.value(k), Some(AxisValue::Text(_))));
             let data = if Param::parse(name).is_text() || words {
-                ColumnData::Text(values.map(|v| v.map(|v| v.to_string())).collect())
+                let mut interned = Interner::default();
+                ColumnData::Text(values.map(|v| v.map(|v| interned.text(&v.to_string()))).collect())
             } else {
                 ColumnData::Number(
                     values

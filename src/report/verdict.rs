@@ -185,7 +185,7 @@ impl Verdict {
             .into_iter()
             .map(|i| FailedCase {
                 case: labels[i].clone(),
-                message: messages.get(i).cloned().flatten().unwrap_or_default(),
+                message: messages.get(i).and_then(|m| m.as_deref()).unwrap_or_default().to_string(),
             })
             .collect();
         let bounds: Vec<BoundResult> = bounds

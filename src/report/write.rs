@@ -63,7 +63,7 @@ pub fn write_results(
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
     let contact_loss_cases: Vec<String> =
-        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.clone()).collect();
+        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.to_string()).collect();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(&contact_loss_cases));
     parquet::write_tables(folder.root(), &table, &super::parquet::TableMetadata::of(study))?;

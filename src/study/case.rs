@@ -24,7 +24,7 @@ pub struct StudyCase {
     /// Position in the expansion order.
     pub index: usize,
     /// The explicit case's name, or the index.
-    pub name: String,
+    pub name: std::sync::Arc<str>,
     /// What the tables, charts and summary read of the case's model.
     pub facts: CaseFacts,
     /// The study's grid and this case's point in it: the model, built again on demand.
@@ -115,7 +115,7 @@ impl CaseFacts {
 impl StudyCase {
     pub(super) fn new(index: usize, name: String, valid: &ValidCase, grid: &Arc<Grid>, at: (usize, usize)) -> Self {
         let recipe = Recipe { grid: Arc::clone(grid), entry: at.0, flat: at.1 };
-        Self { index, name, facts: CaseFacts::of(valid), recipe }
+        Self { index, name: name.into(), facts: CaseFacts::of(valid), recipe }
     }
 
     /// The case's value of study column `k` (`None` where the case does not set it).

@@ -395,13 +395,13 @@ fn grid_case_name(entry_name: &str, axis_values: &[Assignment]) -> String {
 /// then the cases whose name another case has too get their index after it,
 /// `dip speed_ms=20 #12`; the others, and every explicit `[[case]]` name, are kept.
 fn make_names_unique(cases: &mut [StudyCase]) {
-    let mut count: HashMap<String, usize> = HashMap::new();
+    let mut count: HashMap<std::sync::Arc<str>, usize> = HashMap::new();
     for c in cases.iter() {
         *count.entry(c.name.clone()).or_default() += 1;
     }
     for c in cases.iter_mut() {
         if count[&c.name] > 1 {
-            c.name = format!("{} #{}", c.name, c.index);
+            c.name = format!("{} #{}", c.name, c.index).into();
         }
     }
 }

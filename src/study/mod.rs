@@ -181,7 +181,7 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
                     true
                 }
             })
-            .map(|c| c.name.as_str())
+            .map(|c| &*c.name)
             .collect();
         if let Some(why) = why {
             let shown: Vec<&str> = missing.iter().take(5).copied().collect();

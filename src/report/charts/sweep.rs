@@ -28,7 +28,7 @@ type Label = Rc<str>;
 
 fn labels(table: &PeakTable, column: &str) -> Result<Vec<Label>, String> {
     let texts: Box<dyn Iterator<Item = String>> = match table.column(column) {
-        Some(ColumnData::Text(v)) => Box::new(v.iter().map(|s| s.clone().unwrap_or_else(|| "-".into()))),
+        Some(ColumnData::Text(v)) => Box::new(v.iter().map(|s| s.as_deref().unwrap_or("-").to_string())),
         Some(ColumnData::Number(v)) => Box::new(v.iter().map(|x| x.map_or("-".into(), |x| format!("{x}")))),
         Some(ColumnData::Index(v)) => Box::new(v.iter().map(|x| x.to_string())),
         None => return Err(format!("no column `{column}` to group by")),
@@ -407,9 +407,9 @@ mod facet_tests {
         // spectrum (never by statistic), each facet's 12 lines in two parts of 6 that hold
         // whole mean/p95 pairs, so that every mean line gets its band.
         let (mut table, mut params) = grid(&[("spectrum", 2), ("statistic", 2), ("other", 6), ("x", 3)]);
-        let stat: Vec<Option<String>> = match table.column("statistic") {
+        let stat: Vec<Option<crate::report::table::Text>> = match table.column("statistic") {
             Some(ColumnData::Number(v)) => {
-                v.iter().map(|s| Some(if s == Some(1.0) { "mean" } else { "p95" }.to_string())).collect()
+                v.iter().map(|s| Some(if s == Some(1.0) { "mean" } else { "p95" }.into())).collect()
             }
             _ => unreachable!(),
         };
