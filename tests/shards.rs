@@ -144,17 +144,22 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("are not shards of one study"), "{err}");
 
-    // A part whose records are another study's (its outcomes.jsonl replaced; each record
-    // is whole and checked, but of another model): refused, naming its first case.
-    let copy_of_part_1 = |name: &str| {
+    // Parts whose records are another study's (their outcomes.jsonl replaced; each record
+    // is whole and checked, but of another model): refused, naming the first such case
+    // in the study's order, whatever order the parts are given in.
+    let copy_of_part = |k: usize, name: &str| {
         let to = dir.join(name);
         std::fs::create_dir_all(&to).unwrap();
-        std::fs::copy(Path::new(&parts[1]).join("manifest.json"), to.join("manifest.json")).unwrap();
+        std::fs::copy(Path::new(&parts[k]).join("manifest.json"), to.join("manifest.json")).unwrap();
         to
     };
-    let swapped = copy_of_part_1("swapped");
+    let copy_of_part_1 = |name: &str| copy_of_part(1, name);
+    let swapped = copy_of_part(1, "swapped");
     std::fs::copy(Path::new(&foreign[1]).join("outcomes.jsonl"), swapped.join("outcomes.jsonl")).unwrap();
-    let o = merge(&[parts[0].clone(), swapped.display().to_string(), parts[2].clone()], &dir.join("m4"));
+    let swapped_2 = copy_of_part(2, "swapped-2");
+    std::fs::copy(Path::new(&foreign[2]).join("outcomes.jsonl"), swapped_2.join("outcomes.jsonl")).unwrap();
+    let given = [swapped_2.display().to_string(), swapped.display().to_string(), parts[0].clone()];
+    let o = merge(&given, &dir.join("m4"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("the record of case speed_ms=22 is of another model"), "{err}");
@@ -197,6 +202,21 @@ fn a_manifest_written_by_run_is_what_merge_reads() {
     let merged = dir.join("merged");
     assert_eq!(merge(&parts, &merged).status.code(), Some(0));
     let m = StudyFolder::new(&merged).read_manifest().unwrap();
+    // The solver time is the cases' times summed in the study's order, whatever order the
+    // parts are given in.
+    let mut times = vec![0.0; study.cases.len()];
+    for part in &parts {
+        for r in StudyFolder::new(part).read_outcomes().unwrap() {
+            times[r.case_index] = r.solve_s;
+        }
+    }
+    let in_order = times.iter().fold(0.0, |sum: f64, t| sum + t);
+    assert_eq!(m.solver_time_s.to_bits(), in_order.to_bits());
+    let reversed = dir.join("merged-reversed");
+    let backwards: Vec<String> = parts.iter().rev().cloned().collect();
+    assert_eq!(merge(&backwards, &reversed).status.code(), Some(0));
+    let m_reversed = StudyFolder::new(&reversed).read_manifest().unwrap();
+    assert_eq!(m_reversed.solver_time_s.to_bits(), in_order.to_bits());
     let from = m.merged_from.expect("a merged table says where it comes from");
     assert_eq!(from.iter().map(|p| p.shard.clone()).collect::<Vec<_>>(), [Some("0/2".into()), Some("1/2".into())]);
     assert_eq!((m.shard, m.case_indices, m.cases), (None, None, study.cases.len()));

@@ -116,9 +116,10 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
     // record fills its row, of the model the study gives it.
     let mut rows = TableRows::new(&study, &study.cases);
     let mut found: Vec<Vec<usize>> = vec![vec![]; study.cases.len()];
-    let mut of_another_model: Option<String> = None;
+    // The first case, in the study's order, whose record is of another model, and its part.
+    let mut of_another_model: Option<(usize, usize)> = None;
     for (k, p) in parts.iter().enumerate() {
-        p.folder.for_each_outcome(|r: CaseRecord| {
+        let read = p.folder.for_each_outcome(|r: CaseRecord| {
             let Some(slot) = found.get_mut(r.case_index) else {
                 bail!("{}: case index {} is beyond the study's {} cases", p.dir(), r.case_index, study.cases.len());
             };
@@ -127,13 +128,19 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             if slot.len() > 1 {
                 // A mistake in the folders given: reported with the others below.
             } else if r.fingerprint != case_fingerprint(c) {
-                of_another_model
-                    .get_or_insert_with(|| format!("{}: the record of case {} is of another model", p.dir(), c.name));
+                if of_another_model.is_none_or(|(i, _)| r.case_index < i) {
+                    of_another_model = Some((r.case_index, k));
+                }
             } else {
                 rows.add(c, &r.outcome(c.index));
             }
             Ok(())
-        })?;
+        });
+        match read {
+            Ok(n) if n == p.cases => {}
+            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", p.dir(), p.cases),
+            Err(e) => return Err(e.context("run that shard again")),
+        }
     }
     let missing: Vec<usize> = (0..found.len()).filter(|&i| found[i].is_empty()).collect();
     let doubled: Vec<usize> = (0..found.len()).filter(|&i| found[i].len() > 1).collect();
@@ -160,8 +167,8 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         return Ok(ExitCode::from(code));
     }
     drop(found);
-    if let Some(message) = of_another_model {
-        bail!(message);
+    if let Some((i, k)) = of_another_model {
+        bail!("{}: the record of case {} is of another model", parts[k].dir(), study.cases[i].name);
     }
 
     let folder = StudyFolder::new(out);

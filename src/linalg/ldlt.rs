@@ -460,6 +460,45 @@ mod tests {
         }
     }
 
+    /// The sum `block_dot` takes, written out plainly: even `k` into one accumulator, odd
+    /// `k` into the other, the two added last.
+    fn two_sums(a: &[f64], x: &[f64], stride: usize, c: usize) -> f64 {
+        let (mut even, mut odd) = (0.0, 0.0);
+        for (k, &ak) in a.iter().enumerate() {
+            if k % 2 == 0 {
+                even += ak * x[k * stride + c];
+            } else {
+                odd += ak * x[k * stride + c];
+            }
+        }
+        even + odd
+    }
+
+    #[test]
+    fn rows_of_every_length_sum_as_the_plain_loop_bit_for_bit() {
+        // The unrolled lengths (3 to 8) and the generic loop around them, contiguous and
+        // strided, against the plain two-sum loop.
+        fn check<const M: usize>() {
+            for n in 0..=12 {
+                let a: Vec<f64> = (0..n).map(|k| 1.0 / (k as f64 + 1.7) - 0.3).collect();
+                let stride = M + 3;
+                let x: Vec<f64> = (0..n * stride).map(|e| ((e * 37) % 29) as f64 / 7.0 - 1.9).collect();
+                let contiguous: Vec<f64> = (0..n).flat_map(|k| x[k * stride..k * stride + M].to_vec()).collect();
+                let got = block_dot::<M>(&a, &contiguous);
+                let got_strided = block_dot_strided::<M>(&a, &x, stride);
+                for c in 0..M {
+                    let want = two_sums(&a, &x, stride, c).to_bits();
+                    assert_eq!(got[c].to_bits(), want, "{n} entries, {M} columns, column {c}");
+                    assert_eq!(got_strided[c].to_bits(), want, "{n} entries, {M} columns at a stride, column {c}");
+                }
+            }
+        }
+        check::<1>();
+        check::<2>();
+        check::<5>();
+        check::<8>();
+    }
+
     #[test]
     fn refuses_indefinite() {
         let mut a = SkylineMatrix::zeros(SkylineProfile::from_pairs(2, [(1, 0)]));

@@ -191,8 +191,10 @@ pub struct TableRows {
     texts: Interner,
     /// Rows in which rigid contact did not hold.
     contact_lost: Vec<bool>,
-    /// Sum of the cases' simulation times (s).
-    solver_time_s: f64,
+    /// Each row's simulation time (s), summed in row order when the table is finished:
+    /// the same sum whatever order the cases ended or a merge read them in, and a case
+    /// filled twice counted once.
+    solve_s: Vec<f64>,
 }
 
 /// Finds the row of a case index: by bisection when the cases are in index order (a
@@ -245,7 +247,7 @@ impl TableRows {
             message: vec![None; n],
             texts: Interner::default(),
             contact_lost: vec![false; n],
-            solver_time_s: 0.0,
+            solve_s: vec![0.0; n],
         }
     }
 
@@ -299,7 +301,7 @@ impl TableRows {
         self.status[r] = Some(self.texts.text(status));
         self.message[r] = Some(self.texts.text(&message));
         self.contact_lost[r] = row.contact_lost;
-        self.solver_time_s += row.solve_s;
+        self.solve_s[r] = row.solve_s;
     }
 
     /// The table of `cases` (of `study`, those [`TableRows::new`] was given), with the
@@ -346,6 +348,10 @@ impl TableRows {
         columns.push((WINDOW_END.into(), ColumnData::Number(peaks.next().unwrap_or_default())));
         let contact_lost =
             cases.iter().zip(&self.contact_lost).filter(|(_, lost)| **lost).map(|(c, _)| c.index).collect();
-        FilledTable { table: PeakTable { columns }, contact_lost, solver_time_s: self.solver_time_s }
+        FilledTable {
+            table: PeakTable { columns },
+            contact_lost,
+            solver_time_s: self.solve_s.iter().fold(0.0, |sum, t| sum + t),
+        }
     }
 }

@@ -152,7 +152,10 @@ fn is_part_file(path: &Path) -> bool {
 /// resume must fit in the memory of a run.
 #[derive(Debug)]
 pub struct RecordIndex {
-    files: Vec<File>,
+    /// The files indexed, and the one open now: one at a time, however many part files
+    /// a folder has gathered.
+    files: Vec<PathBuf>,
+    open: Option<(u32, File)>,
     /// Per fingerprint: the file, the line's length and its offset.
     lines: HashMap<String, (u32, u32, u64)>,
     /// Lines that could not be used: cut short by a kill, or failing their checksum.
@@ -174,8 +177,11 @@ impl RecordIndex {
     /// counts as none: its case runs again.
     pub fn read(&mut self, fingerprint: &str) -> Option<CaseRecord> {
         use std::io::{Read, Seek, SeekFrom};
-        let &(file, length, offset) = self.lines.get(fingerprint)?;
-        let file = self.files.get_mut(file as usize)?;
+        let &(number, length, offset) = self.lines.get(fingerprint)?;
+        if self.open.as_ref().is_none_or(|(open, _)| *open != number) {
+            self.open = Some((number, File::open(self.files.get(number as usize)?).ok()?));
+        }
+        let (_, file) = self.open.as_mut()?;
         let mut line = vec![0; length as usize];
         file.seek(SeekFrom::Start(offset)).ok()?;
         file.read_exact(&mut line).ok()?;
@@ -195,7 +201,7 @@ pub fn index_records(folder: &StudyFolder, finished: bool) -> std::io::Result<Re
         parts.sort();
         paths.extend(parts);
     }
-    let mut index = RecordIndex { files: vec![], lines: HashMap::new(), unusable: 0 };
+    let mut index = RecordIndex { files: vec![], open: None, lines: HashMap::new(), unusable: 0 };
     for path in paths {
         let file_number = u32::try_from(index.files.len()).map_err(std::io::Error::other)?;
         let mut reader = BufReader::new(File::open(&path)?);
@@ -217,7 +223,7 @@ pub fn index_records(folder: &StudyFolder, finished: bool) -> std::io::Result<Re
             }
             offset += read as u64;
         }
-        index.files.push(reader.into_inner());
+        index.files.push(path);
     }
     Ok(index)
 }
