@@ -98,8 +98,10 @@ pub(super) fn time_loop_batch(
     let (n, n_w, n_u) = (lead.track.dofs.len(), lead.wheels.len(), lead.vehicle.n_dofs());
     let m = cases.len();
     let mut step = CoupledStep::for_batch(n, n_w, n_u, m);
-    // The cases' Newmark histories, interleaved for the batch's one product.
-    let (mut ha, mut hv) = (vec![0.0; n * m], vec![0.0; n * m]);
+    // The cases' Newmark histories, interleaved for the batch's one product (one case's
+    // are read where they are).
+    let interleaved = if m > 1 { n * m } else { 0 };
+    let (mut ha, mut hv) = (vec![0.0; interleaved], vec![0.0; interleaved]);
     for k in 1..=n_steps {
         if failed.iter().all(Option::is_some) {
             break;
@@ -167,9 +169,8 @@ fn interleave(known: &[StepRhs], part: impl Fn(&StepRhs) -> &Vec<f64>, out: &mut
     macro_rules! dispatch {
         ($($m:literal)*) => {
             match known.len() {
-                1 => out.copy_from_slice(part(&known[0])),
                 $($m => interleave_of::<$m>(known, part, out),)*
-                m => panic!("a batch has 1 to {MAX_COLUMNS} cases, not {m}"),
+                m => panic!("an interleaved batch has 2 to {MAX_COLUMNS} cases, not {m}"),
             }
         };
     }
