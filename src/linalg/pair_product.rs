@@ -138,10 +138,27 @@ impl PairProduct {
                 yi[c] = start + (da * sa[c] + db * sb[c] + (acc[0][c] + acc[1][c]));
             }
             if SET {
-                rest.fill(0.0);
+                zero(rest);
             }
         }
     }
+}
+
+/// Sets `v` to zeros: by fixed-size stores for the few widths of a sweep's block (one
+/// case's influence columns, four for a car), which a call to `memset` per row would
+/// cost several times over.
+#[inline(always)]
+fn zero(v: &mut [f64]) {
+    macro_rules! fixed {
+        ($($n:literal)*) => {
+            match v.len() {
+                0 => {}
+                $($n => *<&mut [f64; $n]>::try_from(v).expect("n entries") = [0.0; $n],)*
+                _ => v.fill(0.0),
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8);
 }
 
 #[cfg(test)]
@@ -174,7 +191,8 @@ mod tests {
         let n = 33;
         let (a, b) = pair(n);
         let product = PairProduct::new(&a, &b);
-        for (m, stride) in [(1, 1), (1, 5), (3, 7), (16, 20)] {
+        // Rests of every width the fixed stores take (0 to 8) and wider ones.
+        for (m, stride) in [(1, 1), (1, 2), (1, 5), (2, 9), (3, 7), (1, 12), (16, 20), (16, 25)] {
             let xa: Vec<f64> = (0..n * m).map(|k| ((k * 11) % 17) as f64 / 3.0 - 2.3).collect();
             let xb: Vec<f64> = (0..n * m).map(|k| ((k * 3) % 13) as f64 / 5.0 - 1.1).collect();
             let mut added = vec![0.0; n * stride];
