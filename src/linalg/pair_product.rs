@@ -112,44 +112,25 @@ impl PairProduct {
         dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
     }
 
-    /// One partial sum of a row over its entries `range`: `Σ a_j xa_j + b_j xb_j`, and
-    /// each entry's symmetric term `a_j sa + b_j sb` added to `y_j`.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn half_sum<const M: usize>(
-        &self,
-        range: std::ops::Range<u32>,
-        xa: &[f64],
-        xb: &[f64],
-        sa: &[f64; M],
-        sb: &[f64; M],
-        y: &mut [f64],
-        stride: usize,
-    ) -> [f64; M] {
-        let range = range.start as usize..range.end as usize;
-        let mut acc = [0.0; M];
-        for ((&j, &av), &bv) in self.cols[range.clone()].iter().zip(&self.a[range.clone()]).zip(&self.b[range]) {
-            let j = j as usize;
-            let (xaj, xbj) = (&xa[j * M..j * M + M], &xb[j * M..j * M + M]);
-            let yj = &mut y[j * stride..j * stride + M];
-            for c in 0..M {
-                acc[c] += av * xaj[c] + bv * xbj[c];
-                yj[c] += av * sa[c] + bv * sb[c];
-            }
-        }
-        acc
-    }
-
     fn kernel<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
         for (i, &[start, split, end]) in self.rows.iter().enumerate() {
             let sa: [f64; M] = xa[i * M..i * M + M].try_into().expect("M values");
             let sb: [f64; M] = xb[i * M..i * M + M].try_into().expect("M values");
-            // Each partial sum in its own registers (an array indexed by the half would
-            // keep them in memory, each entry waiting on the one before through a store).
-            let acc = [
-                self.half_sum::<M>(start..split, xa, xb, &sa, &sb, y, stride),
-                self.half_sum::<M>(split..end, xa, xb, &sa, &sb, y, stride),
-            ];
+            let mut acc = [[0.0; M]; 2];
+            for (half, range) in [(0, start..split), (1, split..end)] {
+                let acc = &mut acc[half];
+                let range = range.start as usize..range.end as usize;
+                for ((&j, &av), &bv) in self.cols[range.clone()].iter().zip(&self.a[range.clone()]).zip(&self.b[range])
+                {
+                    let j = j as usize;
+                    let (xaj, xbj) = (&xa[j * M..j * M + M], &xb[j * M..j * M + M]);
+                    let yj = &mut y[j * stride..j * stride + M];
+                    for c in 0..M {
+                        acc[c] += av * xaj[c] + bv * xbj[c];
+                        yj[c] += av * sa[c] + bv * sb[c];
+                    }
+                }
+            }
             let (da, db) = (self.diag_a[i], self.diag_b[i]);
             let (yi, rest) = y[i * stride..(i + 1) * stride].split_at_mut(M);
             for c in 0..M {
