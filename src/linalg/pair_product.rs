@@ -109,10 +109,26 @@ impl PairProduct {
                 }
             };
         }
-        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+        match (m, y_stride) {
+            // One case of one car (its column, then the four wheels' columns): the
+            // stride a constant (the product alone 10.9 -> 9.9 ms a paper case). Two
+            // cases at stride 6 measured no faster.
+            (1, 5) => self.kernel_at::<1, 5, SET>(xa, xb, y),
+            _ => dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16),
+        }
     }
 
     fn kernel<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
+        self.rows::<M, SET>(xa, xb, y, stride);
+    }
+
+    /// [`PairProduct::kernel`] at a stride known when compiled.
+    fn kernel_at<const M: usize, const STRIDE: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64]) {
+        self.rows::<M, SET>(xa, xb, y, STRIDE);
+    }
+
+    #[inline(always)]
+    fn rows<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
         for (i, &[start, split, end]) in self.rows.iter().enumerate() {
             let sa: [f64; M] = xa[i * M..i * M + M].try_into().expect("M values");
             let sb: [f64; M] = xb[i * M..i * M + M].try_into().expect("M values");
@@ -212,10 +228,10 @@ mod tests {
         let (a, b) = pair(n);
         let product = PairProduct::new(&a, &b);
         assert!(product.entries() < a.profile().stored() - n, "zeros are skipped");
-        for m in [1, 3, 8, 13] {
+        // (1, 5): one case of one car, the kernel at a fixed stride.
+        for (m, stride) in [(1, 3), (1, 5), (3, 5), (8, 10), (13, 15)] {
             let xa: Vec<f64> = (0..n * m).map(|k| ((k * 7) % 19) as f64 / 3.0 - 2.9).collect();
             let xb: Vec<f64> = (0..n * m).map(|k| ((k * 5) % 23) as f64 / 7.0 - 1.3).collect();
-            let stride = m + 2;
             let mut y = vec![0.0; n * stride];
             product.mul_add_many(&xa, &xb, m, &mut y, stride);
             for c in 0..m {
