@@ -208,7 +208,8 @@ mod tests {
         let (a, b) = pair(n);
         let product = PairProduct::new(&a, &b);
         // Rests of every width the fixed stores take (0 to 8) and wider ones.
-        for (m, stride) in [(1, 1), (1, 2), (1, 5), (2, 9), (3, 7), (1, 12), (16, 20), (16, 25)] {
+        let one_column = (1..=10).map(|stride| (1, stride));
+        for (m, stride) in one_column.chain([(2, 9), (3, 7), (1, 12), (16, 20), (16, 25)]) {
             let xa: Vec<f64> = (0..n * m).map(|k| ((k * 11) % 17) as f64 / 3.0 - 2.3).collect();
             let xb: Vec<f64> = (0..n * m).map(|k| ((k * 3) % 13) as f64 / 5.0 - 1.1).collect();
             let mut added = vec![0.0; n * stride];

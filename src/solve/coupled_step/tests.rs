@@ -255,3 +255,34 @@ fn a_wheel_without_support_is_named() {
     assert_eq!(err.value, 0.0);
     assert_eq!(SmallLayout { n_wheels: 1, n_vehicle: 1 }.wheel_of(err.pivot), None);
 }
+
+#[test]
+fn the_track_responses_of_a_batch_are_each_cases_sum_bit_for_bit() {
+    // `track_responses` (cases side by side, one car's wheels unrolled) against the
+    // plain per-case sum `q = y_b + Σ_k Z_k P_k,b` of `track_response`, for one car, a
+    // train of any other wheel count, and several batch widths.
+    let n = 23;
+    let mut rng = Lcg(17);
+    for n_wheels in [1, 3, 4, 8] {
+        for cases in [1, 2, 5, 16] {
+            let mut step = CoupledStep::for_batch(n, n_wheels, 2, cases);
+            for v in &mut step.block {
+                *v = rng.next() * 1e-3;
+            }
+            for known in &mut step.known {
+                for p in &mut known.p {
+                    *p = rng.next() * 1e5;
+                }
+            }
+            let mut got = vec![vec![f64::NAN; n]; cases];
+            let mut tracks: Vec<&mut [f64]> = got.iter_mut().map(|q| q.as_mut_slice()).collect();
+            step.track_responses(&mut tracks);
+            for (b, q) in got.iter().enumerate() {
+                let mut want = vec![0.0; n];
+                step.track_response(b, &step.known[b].p, &mut want);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(q), bits(&want), "{n_wheels} wheels, {cases} cases, case {b}");
+            }
+        }
+    }
+}
