@@ -290,42 +290,23 @@ impl CoupledStep {
         }
         let tracks: &mut [&mut [f64]; C] = tracks.try_into().expect("C cases");
         match l.n_wheels {
-            // One car: the loop over the wheels unrolled too.
-            4 => self.track_rows::<C, 4>(p_by_wheel[..4].try_into().expect("4 wheels"), tracks),
-            n => self.track_rows_of::<C>(&p_by_wheel[..n], tracks),
+            // One car: a constant count, so the loop over the wheels is unrolled too.
+            4 => self.track_rows::<C>(&p_by_wheel[..4], tracks),
+            n => self.track_rows::<C>(&p_by_wheel[..n], tracks),
         }
     }
 
-    /// The rows of [`CoupledStep::track_responses_of`] for `W` wheels.
+    /// The rows of [`CoupledStep::track_responses_of`], the forces of one wheel a row of
+    /// `p_by_wheel`.
     #[inline(always)]
-    fn track_rows<const C: usize, const W: usize>(&self, p_by_wheel: &[[f64; C]; W], tracks: &mut [&mut [f64]; C]) {
+    fn track_rows<const C: usize>(&self, p_by_wheel: &[[f64; C]], tracks: &mut [&mut [f64]; C]) {
         let l = self.block_layout;
         let z0 = l.influence_column(0);
         for (d, row) in self.block.chunks_exact(l.width()).enumerate() {
             let (y, z) = row.split_at(z0);
-            let z: &[f64; W] = z.try_into().expect("W influence columns");
             // `Iterator::sum` of f64 starts from -0.0, the identity of addition.
             let mut sum = [-0.0f64; C];
-            for (zk, pk) in z.iter().zip(p_by_wheel) {
-                for c in 0..C {
-                    sum[c] += zk * pk[c];
-                }
-            }
-            for c in 0..C {
-                tracks[c][d] = y[c] + sum[c];
-            }
-        }
-    }
-
-    /// [`CoupledStep::track_rows`] for any number of wheels.
-    #[inline(always)]
-    fn track_rows_of<const C: usize>(&self, p_by_wheel: &[[f64; C]], tracks: &mut [&mut [f64]; C]) {
-        let l = self.block_layout;
-        let z0 = l.influence_column(0);
-        for (d, row) in self.block.chunks_exact(l.width()).enumerate() {
-            let (y, z) = row.split_at(z0);
-            let mut sum = [-0.0f64; C];
-            for (zk, pk) in z.iter().zip(p_by_wheel) {
+            for (zk, pk) in z[..p_by_wheel.len()].iter().zip(p_by_wheel) {
                 for c in 0..C {
                     sum[c] += zk * pk[c];
                 }
