@@ -2,7 +2,7 @@
 //! each case's row of numbers ([`CaseRow`]): `vtb run` holds the table once and no
 //! outcome, each outcome (about 2.5 KB with its [`CasePeaks`]) dropped once its row is
 //! filled and its record is in the journal (`docs/benchmarks.md`, "Memory at the case
-//! limit"). `vtb merge` and `--resume` still read their records whole.
+//! limit"). `vtb merge` and `--resume` fill it the same way, reading one record at a time.
 
 use super::number::round_time_s;
 use super::table::{
