@@ -110,7 +110,7 @@ impl SkylineLdlt {
         assert_eq!(b.len(), n, "right-hand side has {} values, expected {n}", b.len());
         // The one-column block sweep: two partial sums a row and the newest term apart
         // (see `eliminate`) is the fastest single solve measured (docs/benchmarks.md).
-        self.sweep::<1>(b, 0);
+        self.sweep::<1>(b, 0, 0);
     }
 
     /// Solves `A X = B` in place for `m` right-hand sides stored interleaved,
@@ -131,31 +131,44 @@ impl SkylineLdlt {
     /// a block with one full column (the first) swept from the same `start`, bit for bit,
     /// whatever `lead` and `m`: a batch of right-hand sides solves each as its own case.
     pub fn solve_many_in_place_led(&self, b: &mut [f64], m: usize, lead: usize, start: usize) {
+        self.solve_many_in_place_led_to(b, m, lead, start, 0);
+    }
+
+    /// As [`SkylineLdlt::solve_many_in_place_led`], the backward sweep stopped at row
+    /// `stop`: rows `stop..` hold the solution, rows before it `D⁻¹ L⁻¹ b` of the forward
+    /// sweep. [`SkylineLdlt::backward_before`] finishes them, for the columns needed.
+    /// Each column's arithmetic, and that of the finish, is that of the whole solve.
+    pub fn solve_many_in_place_led_to(&self, b: &mut [f64], m: usize, lead: usize, start: usize, stop: usize) {
         let n = self.order();
         assert_eq!(b.len(), n * m, "right-hand side has {} values, expected {n} x {m}", b.len());
         assert!((1..=m).contains(&lead), "{lead} full columns of {m}");
-        let start = start.min(n);
-        for c0 in (0..lead).step_by(8) {
-            match lead - c0 {
-                1 => self.forward_in_order::<1>(b, m, c0, start),
-                2 => self.forward_in_order::<2>(b, m, c0, start),
-                3 => self.forward_in_order::<3>(b, m, c0, start),
-                4 => self.forward_in_order::<4>(b, m, c0, start),
-                5 => self.forward_in_order::<5>(b, m, c0, start),
-                6 => self.forward_in_order::<6>(b, m, c0, start),
-                7 => self.forward_in_order::<7>(b, m, c0, start),
-                _ => self.forward_in_order::<8>(b, m, c0, start),
+        let (start, stop) = (start.min(n), stop.min(n));
+        if (lead, m) == (1, 5) {
+            // One case of one car: the stride a constant.
+            self.forward_ahead_at::<1, 5>(b, start);
+        } else {
+            for c0 in (0..lead).step_by(8) {
+                match lead - c0 {
+                    1 => self.forward_strided::<1>(b, m, c0, 0..start),
+                    2 => self.forward_strided::<2>(b, m, c0, 0..start),
+                    3 => self.forward_strided::<3>(b, m, c0, 0..start),
+                    4 => self.forward_strided::<4>(b, m, c0, 0..start),
+                    5 => self.forward_strided::<5>(b, m, c0, 0..start),
+                    6 => self.forward_strided::<6>(b, m, c0, 0..start),
+                    7 => self.forward_strided::<7>(b, m, c0, 0..start),
+                    _ => self.forward_strided::<8>(b, m, c0, 0..start),
+                }
             }
         }
         match m {
-            1 => self.sweep::<1>(b, start),
-            2 => self.sweep::<2>(b, start),
-            3 => self.sweep::<3>(b, start),
-            4 => self.sweep::<4>(b, start),
-            5 => self.sweep::<5>(b, start),
-            6 => self.sweep::<6>(b, start),
-            7 => self.sweep::<7>(b, start),
-            8 => self.sweep::<8>(b, start),
+            1 => self.sweep::<1>(b, start, stop),
+            2 => self.sweep::<2>(b, start, stop),
+            3 => self.sweep::<3>(b, start, stop),
+            4 => self.sweep::<4>(b, start, stop),
+            5 => self.sweep::<5>(b, start, stop),
+            6 => self.sweep::<6>(b, start, stop),
+            7 => self.sweep::<7>(b, start, stop),
+            8 => self.sweep::<8>(b, start, stop),
             _ => {
                 // Wide blocks: eight columns at a time, read and written in place at the
                 // block's stride (no copy, no allocation); each column's arithmetic is
@@ -164,49 +177,53 @@ impl SkylineLdlt {
                     // The full columns were already swept forward in rows < start.
                     let from = if c0 < lead { start } else { 0 };
                     match m - c0 {
-                        1 => self.sweep_strided::<1>(b, m, c0, from),
-                        2 => self.sweep_strided::<2>(b, m, c0, from),
-                        3 => self.sweep_strided::<3>(b, m, c0, from),
-                        4 => self.sweep_strided::<4>(b, m, c0, from),
-                        5 => self.sweep_strided::<5>(b, m, c0, from),
-                        6 => self.sweep_strided::<6>(b, m, c0, from),
-                        7 => self.sweep_strided::<7>(b, m, c0, from),
-                        _ => self.sweep_strided::<8>(b, m, c0, from),
+                        1 => self.sweep_strided::<1>(b, m, c0, from, stop),
+                        2 => self.sweep_strided::<2>(b, m, c0, from, stop),
+                        3 => self.sweep_strided::<3>(b, m, c0, from, stop),
+                        4 => self.sweep_strided::<4>(b, m, c0, from, stop),
+                        5 => self.sweep_strided::<5>(b, m, c0, from, stop),
+                        6 => self.sweep_strided::<6>(b, m, c0, from, stop),
+                        7 => self.sweep_strided::<7>(b, m, c0, from, stop),
+                        _ => self.sweep_strided::<8>(b, m, c0, from, stop),
                     }
                 }
             }
         }
     }
 
-    /// The forward sweep over rows `0..end` of columns `c0..c0 + M` (of `stride`
-    /// interleaved), each row's sum taken in order from -0.0, as `Iterator::sum` does:
-    /// the rows ahead of the wheels, where only the full columns are swept. The columns
-    /// side by side make independent chains the processor runs together, and the newest
-    /// term, `z_{i-1}`, comes last: only its multiply, one add and the subtraction wait
-    /// for the row before.
-    fn forward_in_order<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, end: usize) {
-        for i in 0..end {
-            let (fi, oi) = self.rows[i];
-            let li = &self.l[oi..oi + i - fi];
-            let mut sum = [-0.0f64; M];
-            for (k, &l) in li.iter().enumerate() {
-                let x = &b[(fi + k) * stride + c0..(fi + k) * stride + c0 + M];
-                for c in 0..M {
-                    sum[c] += l * x[c];
-                }
-            }
-            let zi = &mut b[i * stride + c0..i * stride + c0 + M];
-            for c in 0..M {
-                zi[c] -= sum[c];
-            }
+    /// The backward sweep of rows `..stop` of one column, after
+    /// [`SkylineLdlt::solve_many_in_place_led_to`] stopped at `stop`: `x` holds the
+    /// solution from row `stop` on, column `col` of the block `z` of `stride` columns the
+    /// forward sweep's values before it; `x` is solved there from them, each row as the
+    /// whole solve does it.
+    pub fn backward_before(&self, z: &[f64], stride: usize, col: usize, x: &mut [f64], stop: usize) {
+        let n = self.order();
+        assert!(col < stride && z.len() == n * stride && x.len() == n, "column {col} of {stride} x {n}");
+        for j in (0..stop.min(n)).rev() {
+            let (lj, oj) = self.lt_rows[j];
+            let zj = z[j * stride + col];
+            let Some((&newest, rest)) = self.lt[oj..oj + lj - j].split_first() else {
+                x[j] = zj;
+                continue;
+            };
+            let (head, tail) = x.split_at_mut(j + 1);
+            let [sum] = block_dot::<1>(rest, &tail[1..lj - j]);
+            head[j] = (zj - sum) - newest * tail[0];
         }
     }
 
-    /// [`SkylineLdlt::sweep`] for columns `c0..c0 + M` of a block of `stride` interleaved
-    /// columns.
-    fn sweep_strided<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, start: usize) {
-        let n = self.order();
-        for i in start..n {
+    /// The forward sweep of rows `0..end` of the first `M` columns of a block of `STRIDE`
+    /// columns: the rows ahead of the wheels, where only the full columns are swept.
+    fn forward_ahead_at<const M: usize, const STRIDE: usize>(&self, b: &mut [f64], end: usize) {
+        self.forward_strided::<M>(b, STRIDE, 0, 0..end);
+    }
+
+    /// The forward sweep of `rows` for columns `c0..c0 + M` of a block of `stride`
+    /// interleaved columns: `z_i = b_i - Σ_{j<i} L_ij z_j`, each row as in
+    /// [`SkylineLdlt::sweep`] (the newest term apart, see [`eliminate`]).
+    #[inline(always)]
+    fn forward_strided<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, rows: std::ops::Range<usize>) {
+        for i in rows {
             let (fi, oi) = self.rows[i];
             let Some((&newest, rest)) = self.l[oi..oi + i - fi].split_last() else { continue };
             let sum = block_dot_strided::<M>(rest, &b[fi * stride + c0..], stride);
@@ -214,12 +231,25 @@ impl SkylineLdlt {
             let x_newest = &head[(i - 1) * stride + c0..(i - 1) * stride + c0 + M];
             eliminate::<M>(&mut tail[c0..c0 + M], sum, newest, x_newest);
         }
+    }
+
+    /// [`SkylineLdlt::sweep`] for columns `c0..c0 + M` of a block of `stride` interleaved
+    /// columns.
+    fn sweep_strided<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, start: usize, stop: usize) {
+        let n = self.order();
+        self.forward_strided::<M>(b, stride, c0, start..n);
         for (i, &s) in self.inv_d.iter().enumerate() {
             for z in &mut b[i * stride + c0..i * stride + c0 + M] {
                 *z *= s;
             }
         }
-        for j in (0..n).rev() {
+        self.backward_strided::<M>(b, stride, c0, stop..n);
+    }
+
+    /// The backward sweep of `rows` (from the last up) for columns `c0..c0 + M` of a
+    /// block of `stride` interleaved columns.
+    fn backward_strided<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, rows: std::ops::Range<usize>) {
+        for j in rows.rev() {
             let (lj, oj) = self.lt_rows[j];
             let Some((&newest, rest)) = self.lt[oj..oj + lj - j].split_first() else { continue };
             let (head, tail) = b.split_at_mut((j + 1) * stride);
@@ -230,7 +260,7 @@ impl SkylineLdlt {
 
     /// Forward, diagonal and backward substitution for `M` interleaved columns; both
     /// sweeps are [`block_dot`]s over a row of the factor (forward: `L`, backward: `Lᵀ`).
-    fn sweep<const M: usize>(&self, b: &mut [f64], start: usize) {
+    fn sweep<const M: usize>(&self, b: &mut [f64], start: usize, stop: usize) {
         let n = self.order();
         // Forward: z_i = b_i - Σ L_ij z_j (rows before `start` are done).
         for i in start..n {
@@ -246,8 +276,13 @@ impl SkylineLdlt {
                 *z *= s;
             }
         }
-        // Backward: x_j = z_j - Σ_{i>j} L_ij x_i, from the last row up.
-        for j in (0..n).rev() {
+        self.backward::<M>(b, stop..n);
+    }
+
+    /// The backward sweep of `rows` (from the last up) for `M` interleaved columns:
+    /// `x_j = z_j - Σ_{i>j} L_ij x_i`.
+    fn backward<const M: usize>(&self, b: &mut [f64], rows: std::ops::Range<usize>) {
+        for j in rows.rev() {
             let (lj, oj) = self.lt_rows[j];
             let Some((&newest, rest)) = self.lt[oj..oj + lj - j].split_first() else { continue };
             let (head, tail) = b.split_at_mut((j + 1) * M);
@@ -336,6 +371,8 @@ fn block_dot_strided<const M: usize>(a: &[f64], x: &[f64], stride: usize) -> [f6
 #[inline(always)]
 fn block_dot_of<const M: usize, const N: usize>(a: &[f64], x: &[f64], stride: usize) -> [f64; M] {
     let a: &[f64; N] = a.try_into().expect("N entries");
+    // Checked once: at a stride known when compiled, every read below is then in range.
+    let x = &x[..(N - 1) * stride + M];
     block_dot_of_len::<M>(a, x, stride, N)
 }
 
@@ -456,6 +493,36 @@ mod tests {
             f.solve_many_in_place_from(&mut late, m, start);
             for (a, b) in full.iter().zip(&late) {
                 assert!((a - b).abs() < 1e-13, "m = {m}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_sweep_stopped_and_finished_is_the_whole_solve_bit_for_bit() {
+        // The coupled step's order: a block swept back only to `stop`, then one column
+        // finished ahead of it from the forward values, into a vector that holds the
+        // solution from `stop` on.
+        let n = 37;
+        let f = SkylineLdlt::factor(&sample(n)).unwrap();
+        for (m, lead, start, stop) in [(5, 1, 12, 12), (5, 1, 0, 20), (3, 2, 9, 30), (11, 3, 4, 17), (1, 1, 0, 36)] {
+            let b0: Vec<f64> = (0..n * m)
+                .map(|k| if k % m < lead || k / m >= start { ((k * 7) % 13) as f64 - 6.0 } else { 0.0 })
+                .collect();
+            let mut whole = b0.clone();
+            f.solve_many_in_place_led(&mut whole, m, lead, start);
+            let mut stopped = b0.clone();
+            f.solve_many_in_place_led_to(&mut stopped, m, lead, start, stop);
+            for c in 0..m {
+                for i in stop..n {
+                    assert_eq!(stopped[i * m + c].to_bits(), whole[i * m + c].to_bits(), "row {i} column {c}");
+                }
+            }
+            for c in 0..lead {
+                let mut x: Vec<f64> = (0..n).map(|i| if i >= stop { whole[i * m + c] } else { f64::NAN }).collect();
+                f.backward_before(&stopped, m, c, &mut x, stop);
+                for i in 0..n {
+                    assert_eq!(x[i].to_bits(), whole[i * m + c].to_bits(), "m = {m}, row {i} column {c}");
+                }
             }
         }
     }

@@ -4,27 +4,42 @@
 //! A skyline row stores its whole envelope, and most of it is structural zeros here: in
 //! the paper's model 13,557 off-diagonal entries are stored per matrix, of which M or C
 //! is nonzero in 5,518 (the pads couple rail and slab, the rail's rotations have no
-//! damping, the bridge's DOFs meet the track's only through the bearings). The product
-//! keeps those entries, each with the partial sum it fell into in [`super::mul_add_two`]
-//! (even or odd position in its row), so every result is that of `mul_add_two` bit for
-//! bit: a skipped entry added `0 · x = 0` there.
+//! damping, the bridge's DOFs meet the track's only through the bearings).
+//!
+//! Each row is kept whole, both triangles of the symmetric pair, so that a row's result is
+//! one gather and one store: no row adds into another's, and the rows can go in any
+//! order. Rows are grouped by their number of entries (the paper's model has two kinds,
+//! 4 and 9), and each group runs as a loop of fixed length. Row `i` of column `c` is
+//! ```text
+//! y_i = (A_ii xa_i + Σ_j A_ij xa_j) + (B_ii xb_i + Σ_j B_ij xb_j)
+//! ```
+//! each sum taken over `j` ascending, whatever the number of columns: a column of a block
+//! comes out as the product of that column alone, bit for bit.
 
 use super::skyline::SkylineMatrix;
 
 /// Most columns [`PairProduct::mul_add_many`] takes at once.
 pub const MAX_COLUMNS: usize = 16;
 
-/// The entries of `(A, B)` that are not both zero, row by row.
+/// Rows with the same number of off-diagonal entries.
+#[derive(Debug, Clone)]
+struct RowGroup {
+    /// Off-diagonal entries per row.
+    len: usize,
+    rows: Vec<u32>,
+    /// `len` columns per row, ascending.
+    cols: Vec<u32>,
+    /// `(A_ij, B_ij)` of those entries.
+    coefs: Vec<[f64; 2]>,
+}
+
+/// The entries of `(A, B)` that are not both zero, row by row, both triangles.
 #[derive(Debug, Clone)]
 pub struct PairProduct {
-    /// Per row: its entries are `start..split` (even positions in the skyline row, the
-    /// first partial sum) and `split..end` (odd positions, the second).
-    rows: Vec<[u32; 3]>,
-    cols: Vec<u32>,
-    a: Vec<f64>,
-    b: Vec<f64>,
-    diag_a: Vec<f64>,
-    diag_b: Vec<f64>,
+    n: usize,
+    groups: Vec<RowGroup>,
+    /// `(A_ii, B_ii)`.
+    diag: Vec<[f64; 2]>,
 }
 
 impl PairProduct {
@@ -33,43 +48,44 @@ impl PairProduct {
         assert_eq!(a.profile(), b.profile(), "a pair product needs one profile");
         let n = a.order();
         let p = a.profile();
-        let mut out = Self {
-            rows: Vec::with_capacity(n),
-            cols: vec![],
-            a: vec![],
-            b: vec![],
-            diag_a: (0..n).map(|i| a.get(i, i)).collect(),
-            diag_b: (0..n).map(|i| b.get(i, i)).collect(),
-        };
-        let index = |v: usize| u32::try_from(v).expect("fewer than 2^32 entries");
+        assert!(u32::try_from(n).is_ok(), "fewer than 2^32 rows");
+        // Both triangles: row i's entries are its own (j < i) and those of the rows below
+        // that reach column i (j > i), ascending.
+        let mut full: Vec<Vec<(u32, [f64; 2])>> = vec![vec![]; n];
         for i in 0..n {
-            let start = index(out.cols.len());
-            let mut split = start;
-            for parity in [0, 1] {
-                for j in (p.first(i)..i).filter(|j| (j - p.first(i)) % 2 == parity) {
-                    let (av, bv) = (a.get(i, j), b.get(i, j));
-                    if av != 0.0 || bv != 0.0 {
-                        out.cols.push(index(j));
-                        out.a.push(av);
-                        out.b.push(bv);
-                    }
-                }
-                if parity == 0 {
-                    split = index(out.cols.len());
+            for j in p.first(i)..i {
+                let pair = [a.get(i, j), b.get(i, j)];
+                if pair != [0.0, 0.0] {
+                    full[i].push((j as u32, pair));
+                    full[j].push((i as u32, pair));
                 }
             }
-            out.rows.push([start, split, index(out.cols.len())]);
         }
-        out
+        let mut groups: Vec<RowGroup> = vec![];
+        for (i, row) in full.iter_mut().enumerate() {
+            row.sort_by_key(|&(j, _)| j);
+            let group = match groups.iter().position(|g| g.len == row.len()) {
+                Some(g) => &mut groups[g],
+                None => {
+                    groups.push(RowGroup { len: row.len(), rows: vec![], cols: vec![], coefs: vec![] });
+                    groups.last_mut().expect("just pushed")
+                }
+            };
+            group.rows.push(i as u32);
+            group.cols.extend(row.iter().map(|&(j, _)| j));
+            group.coefs.extend(row.iter().map(|&(_, c)| c));
+        }
+        let diag = (0..n).map(|i| [a.get(i, i), b.get(i, i)]).collect();
+        Self { n, groups, diag }
     }
 
     pub fn order(&self) -> usize {
-        self.rows.len()
+        self.n
     }
 
-    /// Off-diagonal entries kept.
+    /// Off-diagonal pairs `(i, j)`, `j < i`, kept.
     pub fn entries(&self) -> usize {
-        self.cols.len()
+        self.groups.iter().map(|g| g.cols.len()).sum::<usize>() / 2
     }
 
     /// `y += A xa + B xb`.
@@ -88,11 +104,8 @@ impl PairProduct {
     /// `y_c = A xa_c + B xb_c` for `m <= MAX_COLUMNS` columns, laid out as in
     /// [`PairProduct::mul_add_many`], and the other `y_stride - m` entries of each row of
     /// `y` set to zero: a block filled in one pass instead of zeroed first and then
-    /// added to. Each column as `mul_add_many` gives it on zeros, bit for bit.
-    ///
-    /// A row's own entries are first written at its end (the rows before it add only to
-    /// their own columns `j < i`), and every later row adds to them; so each row can be
-    /// set, `0 + Σ`, where `mul_add_many` adds to it.
+    /// added to. Each column as `mul_add_many` gives it on zeros, bit for bit (a row's
+    /// value is written once, `0 + v = v`).
     pub fn write_many(&self, xa: &[f64], xb: &[f64], m: usize, y: &mut [f64], y_stride: usize) {
         self.many::<true>(xa, xb, m, y, y_stride);
     }
@@ -101,57 +114,82 @@ impl PairProduct {
         let n = self.order();
         assert!(xa.len() == n * m && xb.len() == n * m, "{m} columns of {n}");
         assert!(y_stride >= m && y.len() >= n * y_stride, "y holds {m} columns of {n} at stride {y_stride}");
-        macro_rules! dispatch {
-            ($($k:literal)*) => {
-                match m {
-                    $($k => self.kernel::<$k, SET>(xa, xb, y, y_stride),)*
-                    _ => panic!("a pair product takes 1 to {MAX_COLUMNS} columns, not {m}"),
+        for g in &self.groups {
+            macro_rules! dispatch {
+                ($($k:literal)*) => {
+                    match m {
+                        $($k => self.group::<$k, SET>(g, xa, xb, y, y_stride),)*
+                        _ => panic!("a pair product takes 1 to {MAX_COLUMNS} columns, not {m}"),
+                    }
+                };
+            }
+            match (m, y_stride) {
+                // One case of one car (its column, then the four wheels' columns): the
+                // stride a constant.
+                (1, 5) => self.group_of_one::<5, SET>(g, xa, xb, y),
+                (1, _) => self.group::<1, SET>(g, xa, xb, y, y_stride),
+                _ => dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16),
+            }
+        }
+    }
+
+    /// One column at stride `STRIDE`: the rows' lengths the track has each get a loop of
+    /// fixed length.
+    fn group_of_one<const STRIDE: usize, const SET: bool>(&self, g: &RowGroup, xa: &[f64], xb: &[f64], y: &mut [f64]) {
+        macro_rules! fixed {
+            ($($l:literal)*) => {
+                match g.len {
+                    $($l => self.rows_of_len::<1, SET>(g, $l, xa, xb, y, STRIDE),)*
+                    _ => self.rows_of_len::<1, SET>(g, g.len, xa, xb, y, STRIDE),
                 }
             };
         }
-        match (m, y_stride) {
-            // One case of one car (its column, then the four wheels' columns): the
-            // stride a constant (the product alone 10.9 -> 9.9 ms a paper case). Two
-            // cases at stride 6 measured no faster.
-            (1, 5) => self.kernel_at::<1, 5, SET>(xa, xb, y),
-            _ => dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16),
-        }
+        fixed!(0 1 2 3 4 5 6 7 8 9 10);
     }
 
-    fn kernel<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
-        self.rows::<M, SET>(xa, xb, y, stride);
+    fn group<const M: usize, const SET: bool>(
+        &self,
+        g: &RowGroup,
+        xa: &[f64],
+        xb: &[f64],
+        y: &mut [f64],
+        stride: usize,
+    ) {
+        self.rows_of_len::<M, SET>(g, g.len, xa, xb, y, stride);
     }
 
-    /// [`PairProduct::kernel`] at a stride known when compiled.
-    fn kernel_at<const M: usize, const STRIDE: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64]) {
-        self.rows::<M, SET>(xa, xb, y, STRIDE);
-    }
-
+    /// The rows of group `g`, `len` entries each (a constant where inlined).
     #[inline(always)]
-    fn rows<const M: usize, const SET: bool>(&self, xa: &[f64], xb: &[f64], y: &mut [f64], stride: usize) {
-        for (i, &[start, split, end]) in self.rows.iter().enumerate() {
-            let sa: [f64; M] = xa[i * M..i * M + M].try_into().expect("M values");
-            let sb: [f64; M] = xb[i * M..i * M + M].try_into().expect("M values");
-            let mut acc = [[0.0; M]; 2];
-            for (half, range) in [(0, start..split), (1, split..end)] {
-                let acc = &mut acc[half];
-                let range = range.start as usize..range.end as usize;
-                for ((&j, &av), &bv) in self.cols[range.clone()].iter().zip(&self.a[range.clone()]).zip(&self.b[range])
-                {
-                    let j = j as usize;
-                    let (xaj, xbj) = (&xa[j * M..j * M + M], &xb[j * M..j * M + M]);
-                    let yj = &mut y[j * stride..j * stride + M];
-                    for c in 0..M {
-                        acc[c] += av * xaj[c] + bv * xbj[c];
-                        yj[c] += av * sa[c] + bv * sb[c];
-                    }
+    fn rows_of_len<const M: usize, const SET: bool>(
+        &self,
+        g: &RowGroup,
+        len: usize,
+        xa: &[f64],
+        xb: &[f64],
+        y: &mut [f64],
+        stride: usize,
+    ) {
+        let xb = &xb[..xa.len()];
+        for (r, &i) in g.rows.iter().enumerate() {
+            let i = i as usize;
+            let cols = &g.cols[r * len..r * len + len];
+            let coefs = &g.coefs[r * len..r * len + len];
+            let [da, db] = self.diag[i];
+            let (xai, xbi) = (&xa[i * M..i * M + M], &xb[i * M..i * M + M]);
+            let mut sa: [f64; M] = std::array::from_fn(|c| da * xai[c]);
+            let mut sb: [f64; M] = std::array::from_fn(|c| db * xbi[c]);
+            for (&j, &[av, bv]) in cols.iter().zip(coefs) {
+                let j = j as usize;
+                let (xaj, xbj) = (&xa[j * M..j * M + M], &xb[j * M..j * M + M]);
+                for c in 0..M {
+                    sa[c] += av * xaj[c];
+                    sb[c] += bv * xbj[c];
                 }
             }
-            let (da, db) = (self.diag_a[i], self.diag_b[i]);
             let (yi, rest) = y[i * stride..(i + 1) * stride].split_at_mut(M);
             for c in 0..M {
                 let start = if SET { 0.0 } else { yi[c] };
-                yi[c] = start + (da * sa[c] + db * sb[c] + (acc[0][c] + acc[1][c]));
+                yi[c] = start + (sa[c] + sb[c]);
             }
             if SET {
                 zero(rest);
@@ -180,7 +218,7 @@ fn zero(v: &mut [f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::linalg::{SkylineProfile, mul_add_two};
+    use crate::linalg::SkylineProfile;
 
     /// Two matrices on one staggered profile, each with its own zeros (a third of the
     /// entries zero in one, some in both), and nonzero diagonals.
@@ -202,6 +240,77 @@ mod tests {
         (a, b)
     }
 
+    /// Columns `m` of `n` rows, interleaved.
+    fn columns(n: usize, m: usize, seed: usize) -> (Vec<f64>, Vec<f64>) {
+        let xa = (0..n * m).map(|k| ((k * 11 + seed) % 17) as f64 / 3.0 - 2.3).collect();
+        let xb = (0..n * m).map(|k| ((k * 3 + seed) % 13) as f64 / 5.0 - 1.1).collect();
+        (xa, xb)
+    }
+
+    #[test]
+    fn matches_the_dense_product() {
+        let n = 37;
+        let (a, b) = pair(n);
+        let product = PairProduct::new(&a, &b);
+        let (xa, xb) = columns(n, 1, 0);
+        let mut y: Vec<f64> = (0..n).map(|i| i as f64 * 0.25).collect();
+        let y0 = y.clone();
+        product.mul_add(&xa, &xb, &mut y);
+        let (da, db) = (a.to_dense(), b.to_dense());
+        for i in 0..n {
+            let want = y0[i] + (0..n).map(|j| da[i][j] * xa[j] + db[i][j] * xb[j]).sum::<f64>();
+            let scale = (0..n).map(|j| (da[i][j] * xa[j]).abs() + (db[i][j] * xb[j]).abs()).sum::<f64>() + y0[i].abs();
+            assert!((y[i] - want).abs() <= 1e-14 * scale, "row {i}: {} against {want}", y[i]);
+        }
+        assert!(product.entries() < a.profile().stored() - n, "zeros are skipped");
+    }
+
+    #[test]
+    fn each_sum_is_taken_in_the_documented_order() {
+        // The module docs' order written out plainly over the dense matrices: the
+        // diagonal term first, then j ascending, the two sums added last.
+        let n = 29;
+        let (a, b) = pair(n);
+        let product = PairProduct::new(&a, &b);
+        let (xa, xb) = columns(n, 1, 5);
+        let mut y = vec![0.0; n];
+        product.mul_add(&xa, &xb, &mut y);
+        let (da, db) = (a.to_dense(), b.to_dense());
+        for i in 0..n {
+            let (mut sa, mut sb) = (da[i][i] * xa[i], db[i][i] * xb[i]);
+            for j in (0..n).filter(|&j| j != i && (da[i][j] != 0.0 || db[i][j] != 0.0)) {
+                sa += da[i][j] * xa[j];
+                sb += db[i][j] * xb[j];
+            }
+            assert_eq!(y[i].to_bits(), (0.0 + (sa + sb)).to_bits(), "row {i}");
+        }
+    }
+
+    #[test]
+    fn each_column_of_a_block_is_its_own_product_bit_for_bit() {
+        let n = 41;
+        let (a, b) = pair(n);
+        let product = PairProduct::new(&a, &b);
+        // (1, 5): one case of one car, the kernel at a fixed stride.
+        for (m, stride) in [(1, 3), (1, 5), (2, 2), (3, 5), (8, 10), (13, 15), (16, 16)] {
+            let (xa, xb) = columns(n, m, m);
+            let mut y: Vec<f64> = (0..n * stride).map(|k| (k % 5) as f64 - 2.0).collect();
+            let y0 = y.clone();
+            product.mul_add_many(&xa, &xb, m, &mut y, stride);
+            for c in 0..m {
+                let column = |x: &[f64], s: usize| (0..n).map(|i| x[i * s + c]).collect::<Vec<_>>();
+                let mut want = column(&y0, stride);
+                product.mul_add(&column(&xa, m), &column(&xb, m), &mut want);
+                for i in 0..n {
+                    assert_eq!(y[i * stride + c].to_bits(), want[i].to_bits(), "m = {m}, column {c}, row {i}");
+                }
+            }
+            for i in 0..n {
+                assert_eq!(y[i * stride + m..(i + 1) * stride], y0[i * stride + m..(i + 1) * stride], "the rest kept");
+            }
+        }
+    }
+
     #[test]
     fn a_written_block_is_the_product_added_to_zeros() {
         let n = 33;
@@ -210,8 +319,7 @@ mod tests {
         // Rests of every width the fixed stores take (0 to 8) and wider ones.
         let one_column = (1..=10).map(|stride| (1, stride));
         for (m, stride) in one_column.chain([(2, 9), (3, 7), (1, 12), (16, 20), (16, 25)]) {
-            let xa: Vec<f64> = (0..n * m).map(|k| ((k * 11) % 17) as f64 / 3.0 - 2.3).collect();
-            let xb: Vec<f64> = (0..n * m).map(|k| ((k * 3) % 13) as f64 / 5.0 - 1.1).collect();
+            let (xa, xb) = columns(n, m, 1);
             let mut added = vec![0.0; n * stride];
             product.mul_add_many(&xa, &xb, m, &mut added, stride);
             // Whatever the block held before: NaNs, and a negative zero.
@@ -224,25 +332,29 @@ mod tests {
     }
 
     #[test]
-    fn the_same_bits_as_the_full_envelope_product() {
-        let n = 41;
-        let (a, b) = pair(n);
-        let product = PairProduct::new(&a, &b);
-        assert!(product.entries() < a.profile().stored() - n, "zeros are skipped");
-        // (1, 5): one case of one car, the kernel at a fixed stride.
-        for (m, stride) in [(1, 3), (1, 5), (3, 5), (8, 10), (13, 15)] {
-            let xa: Vec<f64> = (0..n * m).map(|k| ((k * 7) % 19) as f64 / 3.0 - 2.9).collect();
-            let xb: Vec<f64> = (0..n * m).map(|k| ((k * 5) % 23) as f64 / 7.0 - 1.3).collect();
-            let mut y = vec![0.0; n * stride];
-            product.mul_add_many(&xa, &xb, m, &mut y, stride);
-            for c in 0..m {
-                let column = |x: &[f64]| (0..n).map(|i| x[i * m + c]).collect::<Vec<_>>();
-                let mut want = vec![0.0; n];
-                mul_add_two(&a, &column(&xa), &b, &column(&xb), &mut want);
-                for i in 0..n {
-                    assert_eq!(y[i * stride + c].to_bits(), want[i].to_bits(), "m = {m}, column {c}, row {i}");
-                }
+    fn rows_of_every_length_take_their_fixed_loop_or_the_general_one() {
+        // A profile whose rows hold 0 and 4 to 18 entries: fixed lengths (0 to 10) and
+        // the general loop beyond, against the dense product.
+        let n: usize = 40;
+        let pairs = (0..n).flat_map(|i| (i.saturating_sub((i * 5) % 13)..=i).map(move |j| (i, j)));
+        let profile = SkylineProfile::from_pairs(n, pairs);
+        let (mut a, mut b) = (SkylineMatrix::zeros(profile.clone()), SkylineMatrix::zeros(profile));
+        for i in 0..n {
+            for j in a.profile().first(i)..=i {
+                a.add(i, j, 1.0 / (1.0 + (i + j) as f64));
+                b.add(i, j, if (i + j) % 3 == 0 { 0.0 } else { 0.5 - j as f64 * 0.01 });
             }
+        }
+        let product = PairProduct::new(&a, &b);
+        let lens: std::collections::BTreeSet<usize> = product.groups.iter().map(|g| g.len).collect();
+        assert!((4..=11).chain([0, 18]).all(|l| lens.contains(&l)), "lengths {lens:?}");
+        let (xa, xb) = columns(n, 1, 2);
+        let mut y = vec![0.0; n * 5];
+        product.write_many(&xa, &xb, 1, &mut y, 5);
+        let (da, db) = (a.to_dense(), b.to_dense());
+        for i in 0..n {
+            let want: f64 = (0..n).map(|j| da[i][j] * xa[j] + db[i][j] * xb[j]).sum();
+            assert!((y[i * 5] - want).abs() <= 1e-13 * want.abs().max(1.0), "row {i}");
         }
     }
 }

@@ -90,6 +90,16 @@ pub struct CoupledStep {
     known: Vec<KnownParts>,
 }
 
+/// How far up a sweep solves back.
+#[derive(Clone, Copy)]
+enum Backward {
+    /// Every row of every column.
+    Whole,
+    /// The rows from the first wheel's on: the rows ahead of the wheels keep the forward
+    /// sweep's values, for [`CoupledStep::finish_ahead_of_the_wheels`].
+    ToFirstWheelRow,
+}
+
 /// The coupled system is singular (a wheel with no support at all): unknown `pivot` of
 /// the small system (see [`SmallLayout`]) has a zero or non-finite pivot `value`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,7 +195,7 @@ impl CoupledStep {
         for b in 0..cases {
             self.known_parts(b, &inputs(b));
         }
-        self.sweep_loaded(factor, shared.wheels);
+        let first_wheel_row = self.sweep_loaded(factor, shared.wheels, Backward::ToFirstWheelRow);
         self.fill_small_matrix(&shared);
         self.lu.factor(&mut self.small).map_err(|z| SingularCoupling { pivot: z.pivot, value: z.value })?;
         let mut tracks: [&mut [f64]; MAX_COLUMNS] = Default::default();
@@ -202,7 +212,8 @@ impl CoupledStep {
             *track = out.track;
             *inertia = out.wheel_inertia_n;
         }
-        self.track_responses(&mut tracks[..cases]);
+        self.track_responses(&mut tracks[..cases], first_wheel_row);
+        self.finish_ahead_of_the_wheels(factor, &mut tracks[..cases], first_wheel_row);
         for (b, (track, inertia)) in tracks.iter().zip(&mut inertias).enumerate().take(cases) {
             let m0 = &self.known[b].m0;
             for (j, w) in inputs(b).wheels.iter().enumerate() {
@@ -256,14 +267,14 @@ impl CoupledStep {
         }
     }
 
-    /// [`CoupledStep::track_response`] of every case, its forces in `known[b].p`, in one
-    /// pass over the block: per row, the sums `Σ_k Z_k P_k,b` of all cases at once
-    /// (vectorised over the cases), each in the order of the one-case sum.
-    fn track_responses(&self, tracks: &mut [&mut [f64]]) {
+    /// [`CoupledStep::track_response`] of every case in rows `from..`, its forces in
+    /// `known[b].p`, in one pass over the block: per row, the sums `Σ_k Z_k P_k,b` of all
+    /// cases at once (vectorised over the cases), each in the order of the one-case sum.
+    fn track_responses(&self, tracks: &mut [&mut [f64]], from: usize) {
         macro_rules! dispatch {
             ($($c:literal)*) => {
                 match tracks.len() {
-                    $($c => self.track_responses_of::<$c>(tracks),)*
+                    $($c => self.track_responses_of::<$c>(tracks, from),)*
                     m => panic!("a batch has 1 to {MAX_COLUMNS} cases, not {m}"),
                 }
             };
@@ -272,7 +283,7 @@ impl CoupledStep {
     }
 
     /// [`CoupledStep::track_responses`] for `C` cases: the loops over the cases unrolled.
-    fn track_responses_of<const C: usize>(&self, tracks: &mut [&mut [f64]]) {
+    fn track_responses_of<const C: usize>(&self, tracks: &mut [&mut [f64]], from: usize) {
         const MAX_WHEELS: usize = 64;
         let l = self.block_layout;
         if l.n_wheels > MAX_WHEELS {
@@ -291,18 +302,18 @@ impl CoupledStep {
         let tracks: &mut [&mut [f64]; C] = tracks.try_into().expect("C cases");
         match l.n_wheels {
             // One car: a constant count, so the loop over the wheels is unrolled too.
-            4 => self.track_rows::<C>(&p_by_wheel[..4], tracks),
-            n => self.track_rows::<C>(&p_by_wheel[..n], tracks),
+            4 => self.track_rows::<C>(&p_by_wheel[..4], tracks, from),
+            n => self.track_rows::<C>(&p_by_wheel[..n], tracks, from),
         }
     }
 
     /// The rows of [`CoupledStep::track_responses_of`], the forces of one wheel a row of
     /// `p_by_wheel`.
     #[inline(always)]
-    fn track_rows<const C: usize>(&self, p_by_wheel: &[[f64; C]], tracks: &mut [&mut [f64]; C]) {
+    fn track_rows<const C: usize>(&self, p_by_wheel: &[[f64; C]], tracks: &mut [&mut [f64]; C], from: usize) {
         let l = self.block_layout;
         let z0 = l.influence_column(0);
-        for (d, row) in self.block.chunks_exact(l.width()).enumerate() {
+        for (d, row) in self.block.chunks_exact(l.width()).enumerate().skip(from) {
             let (y, z) = row.split_at(z0);
             // `Iterator::sum` of f64 starts from -0.0, the identity of addition.
             let mut sum = [-0.0f64; C];
@@ -317,10 +328,25 @@ impl CoupledStep {
         }
     }
 
+    /// The rows ahead of the wheels, `..first_wheel_row`, of every case's track response.
+    ///
+    /// There the forward sweep of every `Z_k` is zero (`N_kᵀ` is, and the forward sweep
+    /// only reaches down), so `D⁻¹ L⁻¹ (f + Σ N_kᵀ P_k)` is that of `f` alone, which the
+    /// block's `y_b` column holds; and the rows from `first_wheel_row` on of each track
+    /// already hold `q_b` ([`CoupledStep::track_responses`]). So one backward sweep from
+    /// `y_b` gives `q_b` there: the `Z_k` columns are not swept back ahead of the
+    /// wheels, and their sums not taken.
+    fn finish_ahead_of_the_wheels(&self, factor: &SkylineLdlt, tracks: &mut [&mut [f64]], first_wheel_row: usize) {
+        let l = self.block_layout;
+        for (b, q) in tracks.iter_mut().enumerate() {
+            factor.backward_before(&self.block, l.width(), l.track_column(b), q, first_wheel_row);
+        }
+    }
+
     /// One sweep with the constant factor: `A y = f` and `A Z_k = N_kᵀ` for every wheel.
     pub(super) fn sweep(&mut self, factor: &SkylineLdlt, inp: &StepInputs) {
         self.load_track_rhs(&|_| *inp);
-        self.sweep_loaded(factor, inp.wheels);
+        self.sweep_loaded(factor, inp.wheels, Backward::Whole);
     }
 
     /// Copies each case's `track_rhs` into its sweep column, the other columns zero.
@@ -336,8 +362,9 @@ impl CoupledStep {
     }
 
     /// One sweep for the batch, its right-hand sides in their columns and the influence
-    /// columns zero: `A y_b = f_b` for every case, `A Z_k = N_kᵀ` for every wheel.
-    fn sweep_loaded(&mut self, factor: &SkylineLdlt, wheels: &[WheelAtStep]) {
+    /// columns zero: `A y_b = f_b` for every case, `A Z_k = N_kᵀ` for every wheel, in
+    /// the rows `backward` asks for. Returns the first row of any wheel.
+    fn sweep_loaded(&mut self, factor: &SkylineLdlt, wheels: &[WheelAtStep], backward: Backward) -> usize {
         let l = self.block_layout;
         for (j, w) in wheels.iter().enumerate() {
             for (&d, &nv) in w.dofs.iter().zip(&w.shape.n) {
@@ -345,7 +372,12 @@ impl CoupledStep {
             }
         }
         let first_wheel_row = wheels.iter().flat_map(|w| w.dofs).min().unwrap_or(0);
-        factor.solve_many_in_place_led(&mut self.block, l.width(), l.cases, first_wheel_row);
+        let stop = match backward {
+            Backward::Whole => 0,
+            Backward::ToFirstWheelRow => first_wheel_row,
+        };
+        factor.solve_many_in_place_led_to(&mut self.block, l.width(), l.cases, first_wheel_row, stop);
+        first_wheel_row
     }
 
     /// `g_j · x` over the rows of wheel `w` in block column `col`.

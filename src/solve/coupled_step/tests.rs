@@ -274,14 +274,22 @@ fn the_track_responses_of_a_batch_are_each_cases_sum_bit_for_bit() {
                     *p = rng.next() * 1e5;
                 }
             }
+            let wants: Vec<Vec<f64>> = (0..cases)
+                .map(|b| {
+                    let mut want = vec![0.0; n];
+                    step.track_response(b, &step.known[b].p, &mut want);
+                    want
+                })
+                .collect();
+            // From a row past the first, as ahead of the wheels: rows before it untouched.
+            let from = 7;
             let mut got = vec![vec![f64::NAN; n]; cases];
             let mut tracks: Vec<&mut [f64]> = got.iter_mut().map(|q| q.as_mut_slice()).collect();
-            step.track_responses(&mut tracks);
-            for (b, q) in got.iter().enumerate() {
-                let mut want = vec![0.0; n];
-                step.track_response(b, &step.known[b].p, &mut want);
-                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(q), bits(&want), "{n_wheels} wheels, {cases} cases, case {b}");
+            step.track_responses(&mut tracks, from);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for (b, (q, want)) in got.iter().zip(&wants).enumerate() {
+                assert!(q[..from].iter().all(|v| v.is_nan()), "rows ahead of `from` are left");
+                assert_eq!(bits(&q[from..]), bits(&want[from..]), "{n_wheels} wheels, {cases} cases, case {b}");
             }
         }
     }
