@@ -36,6 +36,8 @@ pub struct SkylineLdlt {
     /// forward one, instead of scattering into memory.
     lt: Vec<f64>,
     lt_rows: Vec<(usize, usize)>, // (last row, storage offset) per column
+    /// `reach[s]`: one past the last row that the backward sweep of rows `..s` reads.
+    reach: Vec<usize>,
 }
 
 impl SkylineLdlt {
@@ -97,7 +99,12 @@ impl SkylineLdlt {
                 lt[oj + (i - j - 1)] = l[oi + j - fi];
             }
         }
-        Ok(Self { profile, l, inv_d, rows, lt, lt_rows })
+        let mut reach = Vec::with_capacity(n + 1);
+        reach.push(0);
+        for (j, &lj) in last.iter().enumerate() {
+            reach.push(reach[j].max(lj + 1));
+        }
+        Ok(Self { profile, l, inv_d, rows, lt, lt_rows, reach })
     }
 
     pub fn order(&self) -> usize {
@@ -209,6 +216,33 @@ impl SkylineLdlt {
             let (head, tail) = x.split_at_mut(j + 1);
             let [sum] = block_dot::<1>(rest, &tail[1..lj - j]);
             head[j] = (zj - sum) - newest * tail[0];
+        }
+    }
+
+    /// One past the last row that the backward sweep of rows `..stop` reads: the rows
+    /// from `stop` up to it must hold the solution before [`SkylineLdlt::backward_before`].
+    pub fn reach_before(&self, stop: usize) -> usize {
+        self.reach[stop.min(self.order())]
+    }
+
+    /// [`SkylineLdlt::backward_before`] in place for the first `m` columns of a block of
+    /// `stride` interleaved columns, which hold the solution from row `stop` on: the same
+    /// bits, the columns side by side.
+    pub fn backward_before_many(&self, b: &mut [f64], stride: usize, m: usize, stop: usize) {
+        let n = self.order();
+        assert!(m <= stride && b.len() == n * stride, "{m} columns of a block of {stride} x {n}");
+        let stop = stop.min(n);
+        for c0 in (0..m).step_by(8) {
+            match m - c0 {
+                1 => self.backward_strided::<1>(b, stride, c0, 0..stop),
+                2 => self.backward_strided::<2>(b, stride, c0, 0..stop),
+                3 => self.backward_strided::<3>(b, stride, c0, 0..stop),
+                4 => self.backward_strided::<4>(b, stride, c0, 0..stop),
+                5 => self.backward_strided::<5>(b, stride, c0, 0..stop),
+                6 => self.backward_strided::<6>(b, stride, c0, 0..stop),
+                7 => self.backward_strided::<7>(b, stride, c0, 0..stop),
+                _ => self.backward_strided::<8>(b, stride, c0, 0..stop),
+            }
         }
     }
 
@@ -504,7 +538,8 @@ mod tests {
         // solution from `stop` on.
         let n = 37;
         let f = SkylineLdlt::factor(&sample(n)).unwrap();
-        for (m, lead, start, stop) in [(5, 1, 12, 12), (5, 1, 0, 20), (3, 2, 9, 30), (11, 3, 4, 17), (1, 1, 0, 36)] {
+        let shapes = [(5, 1, 12, 12), (5, 1, 0, 20), (3, 2, 9, 30), (11, 3, 4, 17), (1, 1, 0, 36), (20, 16, 9, 11)];
+        for (m, lead, start, stop) in shapes {
             let b0: Vec<f64> = (0..n * m)
                 .map(|k| if k % m < lead || k / m >= start { ((k * 7) % 13) as f64 - 6.0 } else { 0.0 })
                 .collect();
@@ -522,6 +557,19 @@ mod tests {
                 f.backward_before(&stopped, m, c, &mut x, stop);
                 for i in 0..n {
                     assert_eq!(x[i].to_bits(), whole[i * m + c].to_bits(), "m = {m}, row {i} column {c}");
+                }
+            }
+            // The lead columns side by side, in place, with only the rows it reads solved.
+            for i in f.reach_before(stop)..n {
+                stopped[i * m..i * m + lead].fill(f64::NAN);
+            }
+            f.backward_before_many(&mut stopped, m, lead, stop);
+            for i in f.reach_before(stop)..n {
+                stopped[i * m..i * m + lead].copy_from_slice(&whole[i * m..i * m + lead]);
+            }
+            for i in 0..n {
+                for c in 0..lead {
+                    assert_eq!(stopped[i * m + c].to_bits(), whole[i * m + c].to_bits(), "many: row {i} column {c}");
                 }
             }
         }

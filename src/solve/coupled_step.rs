@@ -336,10 +336,26 @@ impl CoupledStep {
     /// already hold `q_b` ([`CoupledStep::track_responses`]). So one backward sweep from
     /// `y_b` gives `q_b` there: the `Z_k` columns are not swept back ahead of the
     /// wheels, and their sums not taken.
-    fn finish_ahead_of_the_wheels(&self, factor: &SkylineLdlt, tracks: &mut [&mut [f64]], first_wheel_row: usize) {
+    fn finish_ahead_of_the_wheels(&mut self, factor: &SkylineLdlt, tracks: &mut [&mut [f64]], first_wheel_row: usize) {
         let l = self.block_layout;
-        for (b, q) in tracks.iter_mut().enumerate() {
-            factor.backward_before(&self.block, l.width(), l.track_column(b), q, first_wheel_row);
+        if let [q] = tracks {
+            factor.backward_before(&self.block, l.width(), l.track_column(0), q, first_wheel_row);
+            return;
+        }
+        // Several cases: their columns side by side in the block, the rows the sweep
+        // reads from the first wheel's on set to `q_b` (the same bits as one case's finish).
+        let width = l.width();
+        let reach = factor.reach_before(first_wheel_row);
+        for (d, row) in self.block.chunks_exact_mut(width).enumerate().take(reach).skip(first_wheel_row) {
+            for (b, q) in tracks.iter().enumerate() {
+                row[l.track_column(b)] = q[d];
+            }
+        }
+        factor.backward_before_many(&mut self.block, width, l.cases, first_wheel_row);
+        for (d, row) in self.block.chunks_exact(width).enumerate().take(first_wheel_row) {
+            for (b, q) in tracks.iter_mut().enumerate() {
+                q[d] = row[l.track_column(b)];
+            }
         }
     }
 
