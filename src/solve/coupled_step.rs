@@ -20,7 +20,10 @@
 //! A_v u - Σ_j T_jᵀ Σ_k (σ_j · Z_k) P_k              = f_u + Σ_j T_jᵀ (σ_j · y + s0_j)
 //! σ_j = (k + c a1) N + c v N'     (the wheel side of the suspension force, k w + c ẇ)
 //! ```
-//! This is the Sherman-Morrison-Woodbury identity, one rank-1 term per wheel.
+//! This is the Sherman-Morrison-Woodbury identity, one rank-1 term per wheel. The small
+//! system needs `y` and `Z_k` only at the wheels, so the sweep solves them back only
+//! from the first wheel row; ahead of it `q` is one backward sweep of its own
+//! ([`CoupledStep::finish_ahead_of_the_wheels`]).
 
 use super::dense_lu::DenseLu;
 pub use super::step_layout::{BlockLayout, SmallLayout};
