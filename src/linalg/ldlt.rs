@@ -232,6 +232,17 @@ impl SkylineLdlt {
         let n = self.order();
         assert!(m <= stride && b.len() == n * stride, "{m} columns of a block of {stride} x {n}");
         let stop = stop.min(n);
+        // One car's batches (their cases, then four wheel columns): the stride a constant.
+        match (m, stride) {
+            (2, 6) => return self.backward_strided_at::<2, 6>(b, stop),
+            (3, 7) => return self.backward_strided_at::<3, 7>(b, stop),
+            (4, 8) => return self.backward_strided_at::<4, 8>(b, stop),
+            (5, 9) => return self.backward_strided_at::<5, 9>(b, stop),
+            (6, 10) => return self.backward_strided_at::<6, 10>(b, stop),
+            (7, 11) => return self.backward_strided_at::<7, 11>(b, stop),
+            (8, 12) => return self.backward_strided_at::<8, 12>(b, stop),
+            _ => {}
+        }
         for c0 in (0..m).step_by(8) {
             match m - c0 {
                 1 => self.backward_strided::<1>(b, stride, c0, 0..stop),
@@ -280,8 +291,15 @@ impl SkylineLdlt {
         self.backward_strided::<M>(b, stride, c0, stop..n);
     }
 
+    /// The backward sweep of rows `..stop` of the first `M` columns of a block of
+    /// `STRIDE` columns.
+    fn backward_strided_at<const M: usize, const STRIDE: usize>(&self, b: &mut [f64], stop: usize) {
+        self.backward_strided::<M>(b, STRIDE, 0, 0..stop);
+    }
+
     /// The backward sweep of `rows` (from the last up) for columns `c0..c0 + M` of a
     /// block of `stride` interleaved columns.
+    #[inline(always)]
     fn backward_strided<const M: usize>(&self, b: &mut [f64], stride: usize, c0: usize, rows: std::ops::Range<usize>) {
         for j in rows.rev() {
             let (lj, oj) = self.lt_rows[j];
@@ -538,7 +556,16 @@ mod tests {
         // solution from `stop` on.
         let n = 37;
         let f = SkylineLdlt::factor(&sample(n)).unwrap();
-        let shapes = [(5, 1, 12, 12), (5, 1, 0, 20), (3, 2, 9, 30), (11, 3, 4, 17), (1, 1, 0, 36), (20, 16, 9, 11)];
+        let shapes = [
+            (5, 1, 12, 12),
+            (5, 1, 0, 20),
+            (3, 2, 9, 30),
+            (6, 2, 3, 15),
+            (12, 8, 5, 25),
+            (11, 3, 4, 17),
+            (1, 1, 0, 36),
+            (20, 16, 9, 11),
+        ];
         for (m, lead, start, stop) in shapes {
             let b0: Vec<f64> = (0..n * m)
                 .map(|k| if k % m < lead || k / m >= start { ((k * 7) % 13) as f64 - 6.0 } else { 0.0 })

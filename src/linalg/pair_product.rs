@@ -124,23 +124,31 @@ impl PairProduct {
                 };
             }
             match (m, y_stride) {
-                // One case of one car (its column, then the four wheels' columns): the
-                // stride a constant.
-                (1, 5) => self.group_of_one::<5, SET>(g, xa, xb, y),
-                (1, _) => self.group::<1, SET>(g, xa, xb, y, y_stride),
-                _ => dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16),
+                // One car's cases (their columns, then the four wheels' columns): the
+                // stride a constant, and the rows' lengths too for narrow batches.
+                (1, 5) => self.group_fixed::<1, 5, SET>(g, xa, xb, y),
+                (2, 6) => self.group_fixed::<2, 6, SET>(g, xa, xb, y),
+                (3, 7) => self.group_fixed::<3, 7, SET>(g, xa, xb, y),
+                (4, 8) => self.group_fixed::<4, 8, SET>(g, xa, xb, y),
+                _ => dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16),
             }
         }
     }
 
-    /// One column at stride `STRIDE`: the rows' lengths the track has each get a loop of
-    /// fixed length.
-    fn group_of_one<const STRIDE: usize, const SET: bool>(&self, g: &RowGroup, xa: &[f64], xb: &[f64], y: &mut [f64]) {
+    /// `M` columns at stride `STRIDE`: the rows' lengths the track has each get a loop
+    /// of fixed length.
+    fn group_fixed<const M: usize, const STRIDE: usize, const SET: bool>(
+        &self,
+        g: &RowGroup,
+        xa: &[f64],
+        xb: &[f64],
+        y: &mut [f64],
+    ) {
         macro_rules! fixed {
             ($($l:literal)*) => {
                 match g.len {
-                    $($l => self.rows_of_len::<1, SET>(g, $l, xa, xb, y, STRIDE),)*
-                    _ => self.rows_of_len::<1, SET>(g, g.len, xa, xb, y, STRIDE),
+                    $($l => self.rows_of_len::<M, SET>(g, $l, xa, xb, y, STRIDE),)*
+                    _ => self.rows_of_len::<M, SET>(g, g.len, xa, xb, y, STRIDE),
                 }
             };
         }
@@ -292,7 +300,7 @@ mod tests {
         let (a, b) = pair(n);
         let product = PairProduct::new(&a, &b);
         // (1, 5): one case of one car, the kernel at a fixed stride.
-        for (m, stride) in [(1, 3), (1, 5), (2, 2), (3, 5), (8, 10), (13, 15), (16, 16)] {
+        for (m, stride) in [(1, 3), (1, 5), (2, 2), (2, 6), (3, 5), (3, 7), (4, 8), (8, 10), (13, 15), (16, 16)] {
             let (xa, xb) = columns(n, m, m);
             let mut y: Vec<f64> = (0..n * stride).map(|k| (k % 5) as f64 - 2.0).collect();
             let y0 = y.clone();
@@ -318,7 +326,7 @@ mod tests {
         let product = PairProduct::new(&a, &b);
         // Rests of every width the fixed stores take (0 to 8) and wider ones.
         let one_column = (1..=10).map(|stride| (1, stride));
-        for (m, stride) in one_column.chain([(2, 9), (3, 7), (1, 12), (16, 20), (16, 25)]) {
+        for (m, stride) in one_column.chain([(2, 6), (2, 9), (3, 7), (4, 8), (1, 12), (16, 20), (16, 25)]) {
             let (xa, xb) = columns(n, m, 1);
             let mut added = vec![0.0; n * stride];
             product.mul_add_many(&xa, &xb, m, &mut added, stride);

@@ -355,9 +355,10 @@ impl CoupledStep {
             }
         }
         factor.backward_before_many(&mut self.block, width, l.cases, first_wheel_row);
-        for (d, row) in self.block.chunks_exact(width).enumerate().take(first_wheel_row) {
-            for (b, q) in tracks.iter_mut().enumerate() {
-                q[d] = row[l.track_column(b)];
+        for (b, q) in tracks.iter_mut().enumerate() {
+            let column = self.block.iter().skip(l.track_column(b)).step_by(width);
+            for (qd, &v) in q[..first_wheel_row].iter_mut().zip(column) {
+                *qd = v;
             }
         }
     }
