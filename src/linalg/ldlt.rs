@@ -134,9 +134,10 @@ impl SkylineLdlt {
     }
 
     /// As [`SkylineLdlt::solve_many_in_place_from`] with the first `lead` columns full
-    /// and columns `lead..m` zero before row `start`. Each column's arithmetic is that of
-    /// a block with one full column (the first) swept from the same `start`, bit for bit,
-    /// whatever `lead` and `m`: a batch of right-hand sides solves each as its own case.
+    /// and columns `lead..m` zero before row `start`. Each column's arithmetic is the
+    /// same, bit for bit, whatever `lead`, `m` and `start` (the rows before `start` are
+    /// swept with the kernel of the rest): a batch of right-hand sides solves each as its
+    /// own case.
     pub fn solve_many_in_place_led(&self, b: &mut [f64], m: usize, lead: usize, start: usize) {
         self.solve_many_in_place_led_to(b, m, lead, start, 0);
     }
@@ -310,8 +311,9 @@ impl SkylineLdlt {
         }
     }
 
-    /// Forward, diagonal and backward substitution for `M` interleaved columns; both
-    /// sweeps are [`block_dot`]s over a row of the factor (forward: `L`, backward: `Lᵀ`).
+    /// Forward, diagonal and backward substitution for `M` interleaved columns, the
+    /// backward one stopped at row `stop`; both sweeps are [`block_dot`]s over a row of
+    /// the factor (forward: `L`, backward: `Lᵀ`).
     fn sweep<const M: usize>(&self, b: &mut [f64], start: usize, stop: usize) {
         let n = self.order();
         // Forward: z_i = b_i - Σ L_ij z_j (rows before `start` are done).

@@ -105,7 +105,7 @@ impl PairProduct {
     /// [`PairProduct::mul_add_many`], and the other `y_stride - m` entries of each row of
     /// `y` set to zero: a block filled in one pass instead of zeroed first and then
     /// added to. Each column as `mul_add_many` gives it on zeros, bit for bit (a row's
-    /// value is written once, `0 + v = v`).
+    /// value is written once, as `0 + v`).
     pub fn write_many(&self, xa: &[f64], xb: &[f64], m: usize, y: &mut [f64], y_stride: usize) {
         self.many::<true>(xa, xb, m, y, y_stride);
     }
@@ -356,13 +356,19 @@ mod tests {
         let product = PairProduct::new(&a, &b);
         let lens: std::collections::BTreeSet<usize> = product.groups.iter().map(|g| g.len).collect();
         assert!((4..=11).chain([0, 18]).all(|l| lens.contains(&l)), "lengths {lens:?}");
-        let (xa, xb) = columns(n, 1, 2);
-        let mut y = vec![0.0; n * 5];
-        product.write_many(&xa, &xb, 1, &mut y, 5);
         let (da, db) = (a.to_dense(), b.to_dense());
-        for i in 0..n {
-            let want: f64 = (0..n).map(|j| da[i][j] * xa[j] + db[i][j] * xb[j]).sum();
-            assert!((y[i * 5] - want).abs() <= 1e-13 * want.abs().max(1.0), "row {i}");
+        // One case of one car, and two, three and four cases (strides 5 to 8).
+        for m in 1..=4 {
+            let stride = m + 4;
+            let (xa, xb) = columns(n, m, 2);
+            let mut y = vec![0.0; n * stride];
+            product.write_many(&xa, &xb, m, &mut y, stride);
+            for i in 0..n {
+                for c in 0..m {
+                    let want: f64 = (0..n).map(|j| da[i][j] * xa[j * m + c] + db[i][j] * xb[j * m + c]).sum();
+                    assert!((y[i * stride + c] - want).abs() <= 1e-13 * want.abs().max(1.0), "{m} cases, row {i}");
+                }
+            }
         }
     }
 }

@@ -54,6 +54,7 @@ pub struct StepInputs<'a> {
 
 /// The solution of one step.
 pub struct StepOutputs<'a> {
+    /// The track's displacements (length n).
     pub track: &'a mut [f64],
     pub vehicle: &'a mut [f64],
     /// Contact force of each wheel on the rail (N, down).
@@ -79,7 +80,9 @@ struct KnownParts {
 /// speed and wheel positions at every step (they differ in the profile under the wheels).
 /// Their influence columns and small matrix are then one, and each case costs one more
 /// sweep column and one more small solve. Every case's arithmetic is that of the case
-/// run alone, bit for bit (`SkylineLdlt::solve_many_in_place_led`, one LU for all).
+/// run alone, bit for bit: the sweep, the product and the finish ahead of the wheels
+/// take every column's sums in one order whatever the width (`SkylineLdlt`,
+/// `PairProduct`), and one LU serves all.
 pub struct CoupledStep {
     layout: SmallLayout,
     block_layout: BlockLayout,
@@ -261,11 +264,17 @@ impl CoupledStep {
         (0..4).map(|i| w.shape.n[i] * self.block[l.entry(w.dofs[i], col)]).sum()
     }
 
-    /// `q = y_b + Σ Z_k P_k` of case `b` after a sweep.
+    /// `q = y_b + Σ Z_k P_k` of case `b` after a whole sweep ([`CoupledStep::sweep`]).
     pub(super) fn track_response(&self, b: usize, p: &[f64], q: &mut [f64]) {
+        self.track_response_from(b, p, q, 0);
+    }
+
+    /// [`CoupledStep::track_response`] in rows `from..`: all that `solve_loaded_batch`'s
+    /// sweep leaves valid are the rows from the first wheel's on.
+    fn track_response_from(&self, b: usize, p: &[f64], q: &mut [f64], from: usize) {
         let l = self.block_layout;
         let z0 = l.influence_column(0);
-        for (qi, row) in q.iter_mut().zip(self.block.chunks_exact(l.width())) {
+        for (qi, row) in q.iter_mut().zip(self.block.chunks_exact(l.width())).skip(from) {
             *qi = row[l.track_column(b)] + row[z0..].iter().zip(p).map(|(z, pk)| z * pk).sum::<f64>();
         }
     }
@@ -291,7 +300,7 @@ impl CoupledStep {
         let l = self.block_layout;
         if l.n_wheels > MAX_WHEELS {
             for (b, q) in tracks.iter_mut().enumerate() {
-                self.track_response(b, &self.known[b].p, q);
+                self.track_response_from(b, &self.known[b].p, q, from);
             }
             return;
         }

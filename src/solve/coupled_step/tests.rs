@@ -81,16 +81,9 @@ fn woodbury_identity_on_a_random_banded_spd_matrix() {
     assert!(error < 1e-12, "relative error {error:e}");
 }
 
-/// One function on purpose (longer than 80 lines): the inputs, the step under test
-/// and its dense twin read as one page, equation by equation against the module docs.
-#[test]
-fn coupled_step_matches_a_dense_solve_of_the_same_system() {
-    let mut rng = Lcg(11);
-    let (n, n_u) = (30, 3);
-    let (a, dense_a) = banded_spd(n, 3, &mut rng);
-    let factor = SkylineLdlt::factor(&a).unwrap();
-    // Two wheels: one under a suspension (a body point with bounce and pitch), one a
-    // bare mass on the rail.
+/// Two wheels on a 30-DOF track: one under a suspension (a body point with bounce and
+/// pitch), one a bare mass on the rail.
+fn two_wheels() -> ([WheelAtStep; 2], [WheelConstants; 2]) {
     let wheels = [
         WheelAtStep {
             dofs: [6, 7, 8, 9],
@@ -123,6 +116,18 @@ fn coupled_step_matches_a_dense_solve_of_the_same_system() {
             upper: None,
         },
     ];
+    (wheels, constants)
+}
+
+/// One function on purpose (longer than 80 lines): the inputs, the step under test
+/// and its dense twin read as one page, equation by equation against the module docs.
+#[test]
+fn coupled_step_matches_a_dense_solve_of_the_same_system() {
+    let mut rng = Lcg(11);
+    let (n, n_u) = (30, 3);
+    let (a, dense_a) = banded_spd(n, 3, &mut rng);
+    let factor = SkylineLdlt::factor(&a).unwrap();
+    let (wheels, constants) = two_wheels();
     let n_w = wheels.len();
     let (a0, a1, v, acc) = (4.0 / 0.005f64.powi(2), 2.0 / 0.005, 30.0, 0.5);
     let vec_of = |len: usize, rng: &mut Lcg, scale: f64| -> Vec<f64> { (0..len).map(|_| scale * rng.next()).collect() };
@@ -263,7 +268,7 @@ fn the_track_responses_of_a_batch_are_each_cases_sum_bit_for_bit() {
     // train of any other wheel count, and several batch widths.
     let n = 23;
     let mut rng = Lcg(17);
-    for n_wheels in [1, 3, 4, 8] {
+    for n_wheels in [1, 3, 4, 8, 65] {
         for cases in [1, 2, 5, 16] {
             let mut step = CoupledStep::for_batch(n, n_wheels, 2, cases);
             for v in &mut step.block {
@@ -291,6 +296,58 @@ fn the_track_responses_of_a_batch_are_each_cases_sum_bit_for_bit() {
                 assert!(q[..from].iter().all(|v| v.is_nan()), "rows ahead of `from` are left");
                 assert_eq!(bits(&q[from..]), bits(&want[from..]), "{n_wheels} wheels, {cases} cases, case {b}");
             }
+        }
+    }
+}
+
+#[test]
+fn a_batch_of_any_width_solves_each_case_as_alone_bit_for_bit() {
+    // Cases that differ in their track right-hand sides, solved as one batch (the
+    // shared sweep, the finish ahead of the wheels side by side) and one by one.
+    let mut rng = Lcg(23);
+    let (n, n_u) = (30, 3);
+    let (a, _) = banded_spd(n, 6, &mut rng);
+    let factor = SkylineLdlt::factor(&a).unwrap();
+    let (wheels, constants) = two_wheels();
+    let n_w = wheels.len();
+    let vec_of = |len: usize, rng: &mut Lcg, scale: f64| -> Vec<f64> { (0..len).map(|_| scale * rng.next()).collect() };
+    let (track_ha, track_hv) = (vec_of(n, &mut rng, 1e-3), vec_of(n, &mut rng, 1e-2));
+    let (vehicle_rhs, vehicle_hv) = (vec_of(n_u, &mut rng, 1e3), vec_of(n_u, &mut rng, 1e-2));
+    let mut av = DMatrix::from_fn(n_u, n_u, |_, _| rng.next() * 1e5);
+    av += av.transpose() + DMatrix::identity(n_u, n_u) * 1e7;
+    for cases in [2, 3, 5, 9, 16] {
+        let rhs: Vec<Vec<f64>> = (0..cases).map(|_| vec_of(n, &mut rng, 1e3)).collect();
+        let inputs = |b: usize| StepInputs {
+            a0: 1.6e5,
+            a1: 400.0,
+            speed_m_per_s: 30.0,
+            accel_m_per_s2: 0.0,
+            track_rhs: &rhs[b],
+            track_ha: &track_ha,
+            track_hv: &track_hv,
+            vehicle_rhs: &vehicle_rhs,
+            vehicle_hv: &vehicle_hv,
+            vehicle_matrix: av.as_slice(),
+            wheels: &wheels,
+            constants: &constants,
+        };
+        type Outs = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+        let fresh = || -> Outs { (vec![0.0; n], vec![0.0; n_u], vec![0.0; n_w], vec![0.0; n_w]) };
+        let mut batch: Vec<Outs> = (0..cases).map(|_| fresh()).collect();
+        let mut outs =
+            batch.iter_mut().map(|(q, u, p, i)| StepOutputs { track: q, vehicle: u, contact_n: p, wheel_inertia_n: i });
+        let mut step = CoupledStep::for_batch(n, n_w, n_u, cases);
+        step.solve_batch(&factor, inputs, |_| outs.next().expect("one output a case")).unwrap();
+        for (b, got) in batch.iter().enumerate() {
+            let (mut q, mut u, mut p, mut i) = fresh();
+            let out = StepOutputs { track: &mut q, vehicle: &mut u, contact_n: &mut p, wheel_inertia_n: &mut i };
+            CoupledStep::new(n, n_w, n_u).solve(&factor, &inputs(b), out).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let what = format!("{cases} cases, case {b}");
+            assert_eq!(bits(&got.0), bits(&q), "track, {what}");
+            assert_eq!(bits(&got.1), bits(&u), "vehicle, {what}");
+            assert_eq!(bits(&got.2), bits(&p), "contact forces, {what}");
+            assert_eq!(bits(&got.3), bits(&i), "wheel inertia, {what}");
         }
     }
 }
