@@ -81,6 +81,30 @@ fn woodbury_identity_on_a_random_banded_spd_matrix() {
     assert!(error < 1e-12, "relative error {error:e}");
 }
 
+/// `len` values uniform in `±scale`.
+fn random_vec(rng: &mut Lcg, len: usize, scale: f64) -> Vec<f64> {
+    (0..len).map(|_| scale * rng.next()).collect()
+}
+
+/// A step's known histories and the vehicle's matrix, drawn at random.
+struct Knowns {
+    track_ha: Vec<f64>,
+    track_hv: Vec<f64>,
+    vehicle_rhs: Vec<f64>,
+    vehicle_hv: Vec<f64>,
+    av: DMatrix<f64>,
+}
+
+impl Knowns {
+    fn random(rng: &mut Lcg, n: usize, n_u: usize) -> Self {
+        let (track_ha, track_hv) = (random_vec(rng, n, 1e-3), random_vec(rng, n, 1e-2));
+        let (vehicle_rhs, vehicle_hv) = (random_vec(rng, n_u, 1e3), random_vec(rng, n_u, 1e-2));
+        let mut av = DMatrix::from_fn(n_u, n_u, |_, _| rng.next() * 1e5);
+        av += av.transpose() + DMatrix::identity(n_u, n_u) * 1e7;
+        Self { track_ha, track_hv, vehicle_rhs, vehicle_hv, av }
+    }
+}
+
 /// Two wheels on a 30-DOF track: one under a suspension (a body point with bounce and
 /// pitch), one a bare mass on the rail.
 fn two_wheels() -> ([WheelAtStep; 2], [WheelConstants; 2]) {
@@ -130,12 +154,8 @@ fn coupled_step_matches_a_dense_solve_of_the_same_system() {
     let (wheels, constants) = two_wheels();
     let n_w = wheels.len();
     let (a0, a1, v, acc) = (4.0 / 0.005f64.powi(2), 2.0 / 0.005, 30.0, 0.5);
-    let vec_of = |len: usize, rng: &mut Lcg, scale: f64| -> Vec<f64> { (0..len).map(|_| scale * rng.next()).collect() };
-    let (track_rhs, track_ha, track_hv) =
-        (vec_of(n, &mut rng, 1e3), vec_of(n, &mut rng, 1e-3), vec_of(n, &mut rng, 1e-2));
-    let (vehicle_rhs, vehicle_hv) = (vec_of(n_u, &mut rng, 1e3), vec_of(n_u, &mut rng, 1e-2));
-    let mut av = DMatrix::from_fn(n_u, n_u, |_, _| rng.next() * 1e5);
-    av += av.transpose() + DMatrix::identity(n_u, n_u) * 1e7;
+    let track_rhs = random_vec(&mut rng, n, 1e3);
+    let Knowns { track_ha, track_hv, vehicle_rhs, vehicle_hv, av } = Knowns::random(&mut rng, n, n_u);
     let inputs = StepInputs {
         a0,
         a1,
@@ -310,13 +330,9 @@ fn a_batch_of_any_width_solves_each_case_as_alone_bit_for_bit() {
     let factor = SkylineLdlt::factor(&a).unwrap();
     let (wheels, constants) = two_wheels();
     let n_w = wheels.len();
-    let vec_of = |len: usize, rng: &mut Lcg, scale: f64| -> Vec<f64> { (0..len).map(|_| scale * rng.next()).collect() };
-    let (track_ha, track_hv) = (vec_of(n, &mut rng, 1e-3), vec_of(n, &mut rng, 1e-2));
-    let (vehicle_rhs, vehicle_hv) = (vec_of(n_u, &mut rng, 1e3), vec_of(n_u, &mut rng, 1e-2));
-    let mut av = DMatrix::from_fn(n_u, n_u, |_, _| rng.next() * 1e5);
-    av += av.transpose() + DMatrix::identity(n_u, n_u) * 1e7;
+    let Knowns { track_ha, track_hv, vehicle_rhs, vehicle_hv, av } = Knowns::random(&mut rng, n, n_u);
     for cases in [2, 3, 5, 9, 16] {
-        let rhs: Vec<Vec<f64>> = (0..cases).map(|_| vec_of(n, &mut rng, 1e3)).collect();
+        let rhs: Vec<Vec<f64>> = (0..cases).map(|_| random_vec(&mut rng, n, 1e3)).collect();
         let inputs = |b: usize| StepInputs {
             a0: 1.6e5,
             a1: 400.0,
