@@ -10,4 +10,4 @@ mod skyline;
 
 pub use ldlt::{NotPositiveDefinite, SkylineLdlt};
 pub use pair_product::{MAX_COLUMNS, PairProduct};
-pub use skyline::{SkylineMatrix, SkylineProfile, mul_add_two};
+pub use skyline::{SkylineMatrix, SkylineProfile};

@@ -110,7 +110,7 @@ impl SkylineMatrix {
     /// `y = self * x`.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         y.fill(0.0);
-        mul_add_pair(self, x, None, y);
+        mul_add(self, x, y);
     }
 
     /// The full matrix, row-major, for tests and small checks.
@@ -120,38 +120,17 @@ impl SkylineMatrix {
     }
 }
 
-/// `y += a * xa + b * xb` for two matrices on one profile, in one sweep over the rows.
-///
-/// This is the Newmark right-hand side `M h_a + C h_v`: reading both matrices in the same
-/// pass halves the passes over the vectors.
-pub fn mul_add_two(a: &SkylineMatrix, xa: &[f64], b: &SkylineMatrix, xb: &[f64], y: &mut [f64]) {
-    // A full comparison of the profiles would cost a pass over them every time step.
-    assert_eq!(a.values.len(), b.values.len(), "mul_add_two needs one profile");
-    debug_assert_eq!(a.profile, b.profile, "mul_add_two needs one profile");
-    mul_add_pair(a, xa, Some((b, xb)), y);
-}
-
-fn mul_add_pair(a: &SkylineMatrix, xa: &[f64], b: Option<(&SkylineMatrix, &[f64])>, y: &mut [f64]) {
+/// `y += a x` for a symmetric skyline matrix: each stored row serves its own row and,
+/// by symmetry, the column above its diagonal.
+fn mul_add(a: &SkylineMatrix, x: &[f64], y: &mut [f64]) {
     let n = a.order();
-    assert!(xa.len() == n && y.len() == n);
+    assert!(x.len() == n && y.len() == n);
     let p = &a.profile;
     for i in 0..n {
         let f = p.first[i];
-        let r = p.row_range(i);
-        let len = i - f;
-        let (offa, diaga) = a.values[r.clone()].split_at(len);
-        let xai = xa[i];
+        let (off, diag) = a.values[p.row_range(i)].split_at(i - f);
         let (head, tail) = y.split_at_mut(i);
-        let yrow = &mut head[f..];
-        let s = match b {
-            None => diaga[0] * xai + dot_scatter(offa, &xa[f..i], xai, yrow),
-            Some((bm, xb)) => {
-                let (offb, diagb) = bm.values[r].split_at(len);
-                let xbi = xb[i];
-                diaga[0] * xai + diagb[0] * xbi + dot_scatter_two(offa, &xa[f..i], xai, offb, &xb[f..i], xbi, yrow)
-            }
-        };
-        tail[0] += s;
+        tail[0] += diag[0] * x[i] + dot_scatter(off, &x[f..i], x[i], &mut head[f..]);
     }
 }
 
@@ -174,17 +153,4 @@ fn dot_scatter(a: &[f64], x: &[f64], s: f64, y: &mut [f64]) -> f64 {
         y[k] += a[k] * s;
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
-/// [`dot_scatter`] for two matrices at once, one pass over `y`.
-#[inline]
-fn dot_scatter_two(a: &[f64], xa: &[f64], sa: f64, b: &[f64], xb: &[f64], sb: f64, y: &mut [f64]) -> f64 {
-    let mut acc = [0.0; 2];
-    let len = a.len();
-    let (a, xa, b, xb, y) = (&a[..len], &xa[..len], &b[..len], &xb[..len], &mut y[..len]);
-    for k in 0..len {
-        acc[k & 1] += a[k] * xa[k] + b[k] * xb[k];
-        y[k] += a[k] * sa + b[k] * sb;
-    }
-    acc[0] + acc[1]
 }
