@@ -1,0 +1,207 @@
+use super::*;
+
+/// A banded SPD test matrix with a staggered profile.
+fn sample(n: usize) -> SkylineMatrix {
+    let pairs = (0..n).flat_map(|i| (i.saturating_sub(1 + i % 3)..=i).map(move |j| (i, j)));
+    let mut a = SkylineMatrix::zeros(SkylineProfile::from_pairs(n, pairs));
+    for i in 0..n {
+        a.add(i, i, 10.0 + i as f64);
+        for j in a.profile().first(i)..i {
+            a.add(i, j, -1.0 - 0.1 * (i + j) as f64 / n as f64);
+        }
+    }
+    a
+}
+
+#[test]
+fn solves_against_dense_product() {
+    let n = 40;
+    let a = sample(n);
+    let f = SkylineLdlt::factor(&a).unwrap();
+    let m = 3;
+    let x: Vec<f64> = (0..n * m).map(|k| ((k * 7) % 11) as f64 - 5.0).collect();
+    let mut b = vec![0.0; n * m];
+    let dense = a.to_dense();
+    for i in 0..n {
+        for c in 0..m {
+            b[i * m + c] = (0..n).map(|j| dense[i][j] * x[j * m + c]).sum();
+        }
+    }
+    f.solve_many_in_place(&mut b, m);
+    for (got, want) in b.iter().zip(&x) {
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+    }
+}
+
+#[test]
+fn wide_block_matches_single_columns() {
+    let n = 25;
+    let f = SkylineLdlt::factor(&sample(n)).unwrap();
+    let m = 11;
+    let b0: Vec<f64> = (0..n * m).map(|k| (k % 13) as f64).collect();
+    let mut many = b0.clone();
+    f.solve_many_in_place(&mut many, m);
+    for c in 0..m {
+        let mut one: Vec<f64> = (0..n).map(|i| b0[i * m + c]).collect();
+        f.solve_in_place(&mut one);
+        for i in 0..n {
+            assert!((one[i] - many[i * m + c]).abs() < 1e-13);
+        }
+    }
+}
+
+#[test]
+fn wide_blocks_equal_the_narrow_kernels_bit_for_bit() {
+    // A block of m > 8 columns is swept eight columns at a time in place; each column
+    // must come out exactly as from the contiguous kernel of its chunk's width.
+    let n = 37;
+    let f = SkylineLdlt::factor(&sample(n)).unwrap();
+    for m in [9, 13, 17, 24] {
+        let b0: Vec<f64> = (0..n * m).map(|k| ((k * 5) % 17) as f64 - 8.0).collect();
+        let mut wide = b0.clone();
+        f.solve_many_in_place(&mut wide, m);
+        for c0 in (0..m).step_by(8) {
+            let w = 8.min(m - c0);
+            let mut narrow: Vec<f64> = (0..n).flat_map(|i| b0[i * m + c0..i * m + c0 + w].to_vec()).collect();
+            f.solve_many_in_place(&mut narrow, w);
+            for i in 0..n {
+                for c in 0..w {
+                    assert_eq!(wide[i * m + c0 + c].to_bits(), narrow[i * w + c].to_bits(), "m = {m}, row {i}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn late_start_matches_full_sweep() {
+    let n = 30;
+    let f = SkylineLdlt::factor(&sample(n)).unwrap();
+    for m in [2, 5, 10] {
+        let start = 17;
+        let b0: Vec<f64> =
+            (0..n * m).map(|k| if k % m == 0 || k / m >= start { (k % 9) as f64 } else { 0.0 }).collect();
+        let (mut full, mut late) = (b0.clone(), b0.clone());
+        f.solve_many_in_place(&mut full, m);
+        f.solve_many_in_place_from(&mut late, m, start);
+        for (a, b) in full.iter().zip(&late) {
+            assert!((a - b).abs() < 1e-13, "m = {m}");
+        }
+    }
+}
+
+#[test]
+fn a_sweep_stopped_and_finished_is_the_whole_solve_bit_for_bit() {
+    // The coupled step's order: a block swept back only to `stop`, then one column
+    // finished ahead of it from the forward values, into a vector that holds the
+    // solution from `stop` on.
+    let n = 37;
+    let f = SkylineLdlt::factor(&sample(n)).unwrap();
+    let shapes = [
+        (5, 1, 12, 12),
+        (5, 1, 0, 20),
+        (3, 2, 9, 30),
+        (6, 2, 3, 15),
+        (12, 8, 5, 25),
+        (11, 3, 4, 17),
+        (1, 1, 0, 36),
+        (20, 16, 9, 11),
+    ];
+    for (m, lead, start, stop) in shapes {
+        let b0: Vec<f64> = (0..n * m)
+            .map(|k| if k % m < lead || k / m >= start { ((k * 7) % 13) as f64 - 6.0 } else { 0.0 })
+            .collect();
+        let mut whole = b0.clone();
+        f.solve_many_in_place_led(&mut whole, m, lead, start);
+        let mut stopped = b0.clone();
+        f.solve_many_in_place_led_to(&mut stopped, m, lead, start, stop);
+        for c in 0..m {
+            for i in stop..n {
+                assert_eq!(stopped[i * m + c].to_bits(), whole[i * m + c].to_bits(), "row {i} column {c}");
+            }
+        }
+        for c in 0..lead {
+            let mut x: Vec<f64> = (0..n).map(|i| if i >= stop { whole[i * m + c] } else { f64::NAN }).collect();
+            f.backward_before(&stopped, m, c, &mut x, stop);
+            for i in 0..n {
+                assert_eq!(x[i].to_bits(), whole[i * m + c].to_bits(), "m = {m}, row {i} column {c}");
+            }
+        }
+        // The lead columns side by side, in place, with only the rows it reads solved.
+        for i in f.reach_before(stop)..n {
+            stopped[i * m..i * m + lead].fill(f64::NAN);
+        }
+        f.backward_before_many(&mut stopped, m, lead, stop);
+        for i in f.reach_before(stop)..n {
+            stopped[i * m..i * m + lead].copy_from_slice(&whole[i * m..i * m + lead]);
+        }
+        for i in 0..n {
+            for c in 0..lead {
+                assert_eq!(stopped[i * m + c].to_bits(), whole[i * m + c].to_bits(), "many: row {i} column {c}");
+            }
+        }
+    }
+}
+
+/// The sum `block_dot` takes, written out plainly: even `k` into one accumulator, odd
+/// `k` into the other, the two added last.
+fn two_sums(a: &[f64], x: &[f64], stride: usize, c: usize) -> f64 {
+    let (mut even, mut odd) = (0.0, 0.0);
+    for (k, &ak) in a.iter().enumerate() {
+        if k % 2 == 0 {
+            even += ak * x[k * stride + c];
+        } else {
+            odd += ak * x[k * stride + c];
+        }
+    }
+    even + odd
+}
+
+#[test]
+fn rows_of_every_length_sum_as_the_plain_loop_bit_for_bit() {
+    // The unrolled lengths (3 to 8) and the generic loop around them, contiguous and
+    // strided, against the plain two-sum loop.
+    fn check<const M: usize>() {
+        for n in 0..=12 {
+            let a: Vec<f64> = (0..n).map(|k| 1.0 / (k as f64 + 1.7) - 0.3).collect();
+            let stride = M + 3;
+            let x: Vec<f64> = (0..n * stride).map(|e| ((e * 37) % 29) as f64 / 7.0 - 1.9).collect();
+            let contiguous: Vec<f64> = (0..n).flat_map(|k| x[k * stride..k * stride + M].to_vec()).collect();
+            let got = block_dot::<M>(&a, &contiguous);
+            let got_strided = block_dot_strided::<M>(&a, &x, stride);
+            for c in 0..M {
+                let want = two_sums(&a, &x, stride, c).to_bits();
+                assert_eq!(got[c].to_bits(), want, "{n} entries, {M} columns, column {c}");
+                assert_eq!(got_strided[c].to_bits(), want, "{n} entries, {M} columns at a stride, column {c}");
+            }
+        }
+    }
+    check::<1>();
+    check::<2>();
+    check::<5>();
+    check::<8>();
+}
+
+#[test]
+fn refuses_indefinite() {
+    let mut a = SkylineMatrix::zeros(SkylineProfile::from_pairs(2, [(1, 0)]));
+    a.add(0, 0, 1.0);
+    a.add(1, 1, 1.0);
+    a.add(1, 0, 2.0);
+    let err = SkylineLdlt::factor(&a).unwrap_err();
+    assert_eq!(err.index, 1);
+}
+
+#[test]
+fn product_matches_dense() {
+    let n = 30;
+    let a = sample(n);
+    let x: Vec<f64> = (0..n).map(|i| (i as f64).sin()).collect();
+    let mut y = vec![0.0; n];
+    a.mul_vec(&x, &mut y);
+    let dense = a.to_dense();
+    for i in 0..n {
+        let want: f64 = (0..n).map(|j| dense[i][j] * x[j]).sum();
+        assert!((y[i] - want).abs() < 1e-12);
+    }
+}
