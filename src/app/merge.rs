@@ -9,7 +9,7 @@ use crate::report::write::TableFacts;
 use crate::report::{CaseRecord, StudyFolder};
 use crate::study::Study;
 use crate::study::fingerprint::{case_fingerprint, study_fingerprint};
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -112,9 +112,8 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
     }
 
-    // Every case exactly once. The parts' records are read one by one; each case's first
-    // record fills its row, of the model the study gives it.
-    let mut rows = TableRows::new(&study, &study.cases);
+    // Every case exactly once, of the model the study gives it. The parts' records are
+    // read one by one: here to find each case's parts, then to fill the rows.
     let mut found: Vec<Vec<usize>> = vec![vec![]; study.cases.len()];
     // The first case, in the study's order, whose record is of another model, and its part.
     let mut of_another_model: Option<(usize, usize)> = None;
@@ -125,14 +124,12 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             };
             slot.push(k);
             let c = &study.cases[r.case_index];
-            if slot.len() > 1 {
-                // A mistake in the folders given: reported with the others below.
-            } else if r.fingerprint != case_fingerprint(c) {
-                if of_another_model.is_none_or(|(i, _)| r.case_index < i) {
-                    of_another_model = Some((r.case_index, k));
-                }
-            } else {
-                rows.add(c, &r.outcome(c.index));
+            // A case in two parts is a mistake in the folders given: reported below.
+            if slot.len() == 1
+                && r.fingerprint != case_fingerprint(c)
+                && of_another_model.is_none_or(|(i, _)| r.case_index < i)
+            {
+                of_another_model = Some((r.case_index, k));
             }
             Ok(())
         });
@@ -166,7 +163,6 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         return Ok(ExitCode::from(code));
     }
-    drop(found);
     if let Some((i, k)) = of_another_model {
         bail!("{}: the record of case {} is of another model", parts[k].dir(), study.cases[i].name);
     }
@@ -174,6 +170,23 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
     let folder = StudyFolder::new(out);
     create_out_dir(folder.root())?;
     let (_lock, lock_warning) = lock_folder(folder.root())?;
+    // Each case is in exactly one part now: its record fills its row.
+    let mut rows = TableRows::spilled_into(&study, &study.cases, folder.root())
+        .with_context(|| format!("cannot keep the table's rows in {}", folder.root().display()))?;
+    for p in &parts {
+        let read = p.folder.for_each_outcome(|r: CaseRecord| {
+            if let Some(c) = study.cases.get(r.case_index) {
+                rows.add(c, &r.outcome(c.index));
+            }
+            Ok(())
+        });
+        match read {
+            Ok(n) if n == p.cases => {}
+            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", p.dir(), p.cases),
+            Err(e) => return Err(e.context("run that shard again")),
+        }
+    }
+    drop(found);
     let facts = TableFacts {
         study_file: study_file.clone(),
         started_unix_s: parts.iter().map(|p| p.manifest.started_unix_s).min().unwrap_or(0),

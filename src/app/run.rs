@@ -109,7 +109,8 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         .with_context(|| format!("cannot record progress in {}", folder.progress_dir().display()))?;
     // The table, filled as cases end: each outcome itself is dropped once its record is in
     // the journal (at the case limit the outcomes would hold hundreds of MB).
-    let mut rows = TableRows::new(&study, &cases);
+    let mut rows = TableRows::spilled_into(&study, &cases, folder.root())
+        .with_context(|| format!("cannot keep the table's rows in {}", folder.root().display()))?;
     let (resumed_cases, todo, resume_error): (usize, Cow<[StudyCase]>, _) = if args.resume {
         let (done, todo, error) = resumed(&folder, &cases, &journal, &mut rows, args.verdict.quiet)?;
         (done, Cow::Owned(todo), error)

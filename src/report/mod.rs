@@ -18,6 +18,7 @@ pub mod record;
 #[cfg(feature = "plots")]
 pub mod render;
 pub mod rows;
+pub mod spill;
 pub mod stats;
 pub mod summary;
 pub mod table;

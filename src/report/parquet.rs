@@ -8,36 +8,24 @@ use std::path::Path;
 
 /// Rows of a table turned into one polars frame at a time when it is written: the frame
 /// copies its rows (about 0.7 KB each), so a whole 100,000-case table would add 70 MB.
-/// Each such chunk is one row group of the Parquet file.
+/// Each such chunk is one row group of the Parquet file, and all a writer holds of a
+/// spilled table ([`super::rows::FilledTable::rows`]).
 pub const ROWS_PER_WRITE: usize = 4_096;
 
 /// The table as a polars frame.
 pub fn to_frame(table: &PeakTable) -> PolarsResult<DataFrame> {
-    frame_of_rows(table, 0..table.n_rows())
-}
-
-/// The `rows` of the table as a polars frame.
-fn frame_of_rows(table: &PeakTable, rows: std::ops::Range<usize>) -> PolarsResult<DataFrame> {
     let columns: Vec<Column> = table
         .columns
         .iter()
         .map(|(name, data)| match data {
-            ColumnData::Index(v) => Column::new(name.as_str().into(), &v[rows.clone()]),
-            ColumnData::Number(v) => Column::new(name.as_str().into(), v.slice(rows.clone()).collect::<Vec<_>>()),
+            ColumnData::Index(v) => Column::new(name.as_str().into(), v.as_slice()),
+            ColumnData::Number(v) => Column::new(name.as_str().into(), v.iter().collect::<Vec<_>>()),
             ColumnData::Text(v) => {
-                Column::new(name.as_str().into(), v[rows.clone()].iter().map(Option::as_deref).collect::<Vec<_>>())
+                Column::new(name.as_str().into(), v.iter().map(Option::as_deref).collect::<Vec<_>>())
             }
         })
         .collect();
     DataFrame::new_infer_height(columns)
-}
-
-/// The table in frames of at most [`ROWS_PER_WRITE`] rows (one, empty, for a table
-/// without rows).
-fn frames(table: &PeakTable) -> impl Iterator<Item = PolarsResult<DataFrame>> + '_ {
-    let n = table.n_rows();
-    let starts = (0..n.max(1)).step_by(ROWS_PER_WRITE);
-    starts.map(move |start| frame_of_rows(table, start..(start + ROWS_PER_WRITE).min(n)))
 }
 
 /// A frame read back (from Parquet or CSV) as a table.
@@ -108,13 +96,34 @@ pub fn write_tables(dir: &Path, table: &PeakTable, meta: &TableMetadata) -> anyh
 
 /// Writes `<stem>.parquet` (with `meta`) and `<stem>.csv` into `dir`, each whole or not
 /// at all.
-/// The rows go [`ROWS_PER_WRITE`] at a time, each chunk a frame of its own.
 pub fn write_named_tables(dir: &Path, stem: &str, table: &PeakTable, meta: &TableMetadata) -> anyhow::Result<()> {
-    let schema = frame_of_rows(table, 0..0)?.schema().as_ref().clone();
-    let kv = KeyValueMetadata::from_static(meta.pairs(table));
+    write_tables_in_chunks(dir, stem, table.n_rows(), &|rows| Ok(table.slice(rows)), meta)
+}
+
+/// Writes `<stem>.parquet` (with `meta`) and `<stem>.csv` into `dir`, each whole or not
+/// at all, from a table of `n_rows` rows that `rows` gives a chunk at a time: each
+/// chunk of [`ROWS_PER_WRITE`] rows is one polars frame and one Parquet row group, and
+/// no more of the table is held at once (its first chunk, of no rows, gives the columns).
+pub fn write_tables_in_chunks(
+    dir: &Path,
+    stem: &str,
+    n_rows: usize,
+    rows: &dyn Fn(std::ops::Range<usize>) -> anyhow::Result<PeakTable>,
+    meta: &TableMetadata,
+) -> anyhow::Result<()> {
+    let header = rows(0..0)?;
+    let schema = to_frame(&header)?.schema().as_ref().clone();
+    let kv = KeyValueMetadata::from_static(meta.pairs(&header));
+    // One frame, empty, for a table without rows.
+    let frames = || {
+        (0..n_rows.max(1)).step_by(ROWS_PER_WRITE).map(move |start| -> anyhow::Result<DataFrame> {
+            let chunk = rows(start..(start + ROWS_PER_WRITE).min(n_rows))?;
+            Ok(to_frame(&chunk)?)
+        })
+    };
     write_atomically(&dir.join(format!("{stem}.parquet")), |f| {
         let mut writer = ParquetWriter::new(f).with_key_value_metadata(Some(kv)).batched(&schema)?;
-        for frame in frames(table) {
+        for frame in frames() {
             writer.write_batch(&frame?)?;
         }
         writer.finish()?;
@@ -122,7 +131,7 @@ pub fn write_named_tables(dir: &Path, stem: &str, table: &PeakTable, meta: &Tabl
     })?;
     write_atomically(&dir.join(format!("{stem}.csv")), |f| {
         let mut writer = CsvWriter::new(f).include_header(true).batched(&schema)?;
-        for frame in frames(table) {
+        for frame in frames() {
             writer.write_batch(&frame?)?;
         }
         writer.finish()?;

@@ -1,10 +1,18 @@
 //! The peak table filled a case at a time as a run's cases end ([`TableRows`]), from
-//! each case's row of numbers ([`CaseRow`]): `vtb run` holds the table once and no
-//! outcome, each outcome (about 2.5 KB with its [`CasePeaks`]) dropped once its row is
-//! filled and its record is in the journal (`docs/benchmarks.md`, "Memory at the case
-//! limit"). `vtb merge` and `--resume` fill it the same way, reading one record at a time.
+//! each case's row of numbers ([`CaseRow`]): `vtb run` holds no outcome, each outcome
+//! (about 2.5 KB with its [`CasePeaks`]) dropped once its row is filled and its record is
+//! in the journal (`docs/benchmarks.md`, "Memory at the case limit"). `vtb merge` and
+//! `--resume` fill it the same way, reading one record at a time.
+//!
+//! Of each row only what the report reads stays in memory: the peaks, the peak window,
+//! the status and message. The rest of the numbers (the
+//! peak times, the extra bridge points, each vehicle of a train) are spilled
+//! ([`super::spill`]) and read back a few thousand rows at a time when the table's files
+//! are written ([`FilledTable::rows`]), so that what a run holds per case does not grow
+//! with the table's width (`docs/benchmarks.md`, "The table spilled").
 
 use super::number::round_time_s;
+use super::spill::{RowAt, RowSpill};
 use super::table::{
     ColumnData, Interner, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, Text, WINDOW_END, WINDOW_START,
 };
@@ -16,161 +24,164 @@ use std::collections::{HashMap, HashSet};
 /// Numbers per extra bridge point: displacement (mm), acceleration and EN-band
 /// acceleration (m/s²).
 const PER_POINT: usize = 3;
+/// The columns of extra bridge point `k`, one per number of [`PER_POINT`].
+const POINT_COLUMNS: [&str; PER_POINT] = ["disp_mm", "acc_ms2", "acc_en_ms2"];
 /// Numbers per vehicle: car body displacement (mm) and acceleration (m/s²), largest and
 /// smallest contact force over its wheels (kN).
 const PER_VEHICLE: usize = 4;
+/// The columns of vehicle `k`, one per number of [`PER_VEHICLE`].
+const VEHICLE_COLUMNS: [&str; PER_VEHICLE] =
+    ["car_body_disp_mm", "car_body_acc_ms2", "contact_max_kn", "contact_min_kn"];
 
-/// One case's row of the peak table, as numbers (`NaN` where a cell is empty): what
-/// [`TableRows::add`] copies into the table's columns.
+/// One number of a row ([`RowNumbers`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Cell {
+    /// The value of peak column `k` ([`PEAK_COLUMNS`]).
+    Peak(usize),
+    /// The time (s) of peak column `k`'s value.
+    PeakTime(usize),
+    /// The peak window's start (0) or end (1), s.
+    Window(usize),
+    /// Number `j` of [`POINT_COLUMNS`] of extra bridge point `k` (from 1).
+    Point(usize, usize),
+    /// Number `j` of [`VEHICLE_COLUMNS`] of vehicle `k`.
+    Vehicle(usize, usize),
+}
+
+/// A case's numbers for the peak table (`NaN` where a cell is empty).
 #[derive(Debug, Clone, PartialEq)]
-pub struct CaseRow {
-    /// The case's position in the study's expansion order.
-    pub index: usize,
-    /// `Ok`: the contact-loss note, if a wheel lost contact; `Err`: why the case failed.
-    outcome: Result<Option<Box<str>>, Box<str>>,
-    /// For a case that ran: each peak column's value, then each one's time (s, rounded
-    /// to the case's time step), the peak window's start and end (s), [`PER_POINT`]
-    /// numbers per extra bridge point, [`PER_VEHICLE`] per vehicle.
+struct RowNumbers {
+    /// Each peak column's value, then each one's time (s, rounded to the case's time
+    /// step), the peak window's start and end (s), [`PER_POINT`] numbers per extra
+    /// bridge point, [`PER_VEHICLE`] per vehicle.
     numbers: Box<[f64]>,
     /// Bridge points observed (the first is the main one).
     n_points: usize,
     /// Vehicles of the train.
     n_vehicles: usize,
+}
+
+/// Where the extra bridge points' numbers start.
+const POINTS_AT: usize = 2 * PEAK_COLUMNS.len() + 2;
+
+impl RowNumbers {
+    /// The numbers of a case's peaks, with its time step `dt` (s) to round the times to.
+    fn of(p: &CasePeaks, dt: f64) -> Self {
+        let time = |t: f64| if t.is_finite() { round_time_s(t, dt) } else { f64::NAN };
+        let or_nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        let mut numbers = Vec::with_capacity(
+            POINTS_AT + p.bridge_disp.len().saturating_sub(1) * PER_POINT + p.front_wheels.len() * PER_VEHICLE,
+        );
+        numbers.extend(PEAK_COLUMNS.iter().map(|c| (c.value)(p)));
+        numbers.extend(PEAK_COLUMNS.iter().map(|c| time((c.time)(p))));
+        numbers.extend([time(p.window_start_s), time(p.window_end_s)]);
+        for k in 1..p.bridge_disp.len() {
+            numbers.extend([
+                or_nan(p.bridge_disp.get(k).map(|e| e.max * 1e3)),
+                or_nan(p.bridge_acc.get(k).map(|e| e.abs_max().0)),
+                or_nan(p.bridge_acc_en.get(k).map(|e| e.abs_max().0)),
+            ]);
+        }
+        for k in 0..p.front_wheels.len() {
+            let wheels = || -> Option<&[Extremes]> {
+                let (a, b) = (*p.front_wheels.get(k)?, *p.rear_wheels.get(k)?);
+                p.contact.get(a..=b)
+            };
+            numbers.extend([
+                or_nan(p.car_body_disp.get(k).map(|e| e.max * 1e3)),
+                or_nan(p.car_body_acc.get(k).map(|e| e.abs_max().0)),
+                or_nan(wheels().map(|w| w.iter().map(|e| e.max).fold(f64::NEG_INFINITY, f64::max) / 1e3)),
+                or_nan(wheels().map(|w| w.iter().map(|e| e.min).fold(f64::INFINITY, f64::min) / 1e3)),
+            ]);
+        }
+        Self { numbers: numbers.into_boxed_slice(), n_points: p.bridge_disp.len(), n_vehicles: p.front_wheels.len() }
+    }
+
+    /// No numbers: the row of a case that failed.
+    fn none() -> Self {
+        Self { numbers: Box::default(), n_points: 0, n_vehicles: 0 }
+    }
+
+    /// The number `cell`, if it is finite.
+    fn get(&self, cell: Cell) -> Option<f64> {
+        let at = match cell {
+            Cell::Peak(k) => k,
+            Cell::PeakTime(k) => PEAK_COLUMNS.len() + k,
+            Cell::Window(j) => 2 * PEAK_COLUMNS.len() + j,
+            Cell::Point(k, j) => {
+                if !(1..self.n_points).contains(&k) {
+                    return None;
+                }
+                POINTS_AT + (k - 1) * PER_POINT + j
+            }
+            Cell::Vehicle(k, j) => {
+                if k >= self.n_vehicles {
+                    return None;
+                }
+                POINTS_AT + self.n_points.saturating_sub(1) * PER_POINT + k * PER_VEHICLE + j
+            }
+        };
+        self.numbers.get(at).copied().filter(|v| v.is_finite())
+    }
+
+    /// As bytes: the three counts (u32, little-endian), then each number's bits.
+    fn encode(&self, out: &mut Vec<u8>) {
+        out.clear();
+        for n in [self.numbers.len(), self.n_points, self.n_vehicles] {
+            out.extend_from_slice(&(n as u32).to_le_bytes());
+        }
+        for v in &self.numbers {
+            out.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+    }
+
+    /// The numbers [`RowNumbers::encode`] wrote, bit for bit; `None` if `bytes` are not such a row.
+    fn decode(bytes: &[u8]) -> Option<Self> {
+        let count = |k: usize| -> Option<usize> {
+            Some(u32::from_le_bytes(bytes.get(4 * k..4 * k + 4)?.try_into().ok()?) as usize)
+        };
+        let (len, n_points, n_vehicles) = (count(0)?, count(1)?, count(2)?);
+        let body = bytes.get(12..)?;
+        if body.len() != 8 * len {
+            return None;
+        }
+        let numbers =
+            body.chunks_exact(8).map(|b| f64::from_bits(u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))).collect();
+        Some(Self { numbers, n_points, n_vehicles })
+    }
+}
+
+/// One case's row of the peak table: what [`TableRows::add`] keeps of an outcome.
+#[derive(Debug, Clone, PartialEq)]
+struct CaseRow {
+    /// `Ok`: the contact-loss note, if a wheel lost contact; `Err`: why the case failed.
+    outcome: Result<Option<Box<str>>, Box<str>>,
+    numbers: RowNumbers,
     /// A wheel lost contact under a law that does not let go: the model's rigid contact
     /// no longer holds.
-    pub contact_lost: bool,
+    contact_lost: bool,
     /// Wall time of the simulation (s).
-    pub solve_s: f64,
+    solve_s: f64,
 }
 
 impl CaseRow {
     /// The row of `case`'s `outcome`.
-    pub fn of(case: &StudyCase, outcome: &CaseOutcome) -> Self {
-        let dt = case.facts.time_step_s;
-        let (outcome_words, numbers, n_points, n_vehicles, contact_lost) = match &outcome.result {
+    fn of(case: &StudyCase, outcome: &CaseOutcome) -> Self {
+        let (outcome_words, numbers, contact_lost) = match &outcome.result {
             Ok(p) => (
                 Ok(p.contact_loss_note().map(String::into_boxed_str)),
-                numbers_of(p, dt),
-                p.bridge_disp.len(),
-                p.front_wheels.len(),
+                RowNumbers::of(p, case.facts.time_step_s),
                 p.contact_loss_s > 0.0 && !p.contact_lets_go,
             ),
-            Err(e) => (Err(e.clone().into_boxed_str()), Box::default(), 0, 0, false),
+            Err(e) => (Err(e.clone().into_boxed_str()), RowNumbers::none(), false),
         };
-        Self {
-            index: outcome.index,
-            outcome: outcome_words,
-            numbers,
-            n_points,
-            n_vehicles,
-            contact_lost,
-            solve_s: outcome.solve_s,
-        }
+        Self { outcome: outcome_words, numbers, contact_lost, solve_s: outcome.solve_s }
     }
-
-    /// Whether the case ran.
-    pub fn ran(&self) -> bool {
-        self.outcome.is_ok()
-    }
-
-    /// The contact-loss note of a case that ran.
-    pub fn contact_loss_note(&self) -> Option<&str> {
-        self.outcome.as_ref().ok().and_then(|n| n.as_deref())
-    }
-
-    /// Why the case failed.
-    pub fn error(&self) -> Option<&str> {
-        self.outcome.as_ref().err().map(|e| &**e)
-    }
-
-    /// Bridge points observed (0 for a failed case).
-    pub fn n_points(&self) -> usize {
-        self.n_points
-    }
-
-    /// Vehicles of the train (0 for a failed case).
-    pub fn n_vehicles(&self) -> usize {
-        self.n_vehicles
-    }
-
-    /// The value of peak column `k` ([`PEAK_COLUMNS`]).
-    pub fn peak(&self, k: usize) -> Option<f64> {
-        self.cell(k)
-    }
-
-    /// The time (s) of peak column `k`'s value.
-    pub fn peak_time_s(&self, k: usize) -> Option<f64> {
-        self.cell(PEAK_COLUMNS.len() + k)
-    }
-
-    /// The peak window's start and end (s).
-    pub fn window_s(&self) -> (Option<f64>, Option<f64>) {
-        let at = 2 * PEAK_COLUMNS.len();
-        (self.cell(at), self.cell(at + 1))
-    }
-
-    /// Number `j` (displacement, acceleration, EN-band acceleration) of extra bridge
-    /// point `k` (from 1).
-    pub fn point(&self, k: usize, j: usize) -> Option<f64> {
-        (1..self.n_points).contains(&k).then(|| self.cell(points_at() + (k - 1) * PER_POINT + j)).flatten()
-    }
-
-    /// Number `j` (car body displacement, acceleration, largest and smallest contact
-    /// force) of vehicle `k`.
-    pub fn vehicle(&self, k: usize, j: usize) -> Option<f64> {
-        (k < self.n_vehicles).then(|| self.cell(self.vehicles_at() + k * PER_VEHICLE + j)).flatten()
-    }
-
-    fn vehicles_at(&self) -> usize {
-        points_at() + self.n_points.saturating_sub(1) * PER_POINT
-    }
-
-    /// A finite number, or an empty cell.
-    fn cell(&self, at: usize) -> Option<f64> {
-        self.numbers.get(at).copied().filter(|v| v.is_finite())
-    }
-}
-
-/// Where the extra bridge points' numbers start.
-fn points_at() -> usize {
-    2 * PEAK_COLUMNS.len() + 2
-}
-
-/// The numbers of a row ([`CaseRow::numbers`]) from a case's peaks, with its time step
-/// `dt` (s) to round the times to.
-fn numbers_of(p: &CasePeaks, dt: f64) -> Box<[f64]> {
-    let time = |t: f64| if t.is_finite() { round_time_s(t, dt) } else { f64::NAN };
-    let or_nan = |v: Option<f64>| v.unwrap_or(f64::NAN);
-    let mut numbers = Vec::with_capacity(
-        points_at() + p.bridge_disp.len().saturating_sub(1) * PER_POINT + p.front_wheels.len() * PER_VEHICLE,
-    );
-    numbers.extend(PEAK_COLUMNS.iter().map(|c| (c.value)(p)));
-    numbers.extend(PEAK_COLUMNS.iter().map(|c| time((c.time)(p))));
-    numbers.extend([time(p.window_start_s), time(p.window_end_s)]);
-    for k in 1..p.bridge_disp.len() {
-        numbers.extend([
-            or_nan(p.bridge_disp.get(k).map(|e| e.max * 1e3)),
-            or_nan(p.bridge_acc.get(k).map(|e| e.abs_max().0)),
-            or_nan(p.bridge_acc_en.get(k).map(|e| e.abs_max().0)),
-        ]);
-    }
-    for k in 0..p.front_wheels.len() {
-        let wheels = || -> Option<&[Extremes]> {
-            let (a, b) = (*p.front_wheels.get(k)?, *p.rear_wheels.get(k)?);
-            p.contact.get(a..=b)
-        };
-        numbers.extend([
-            or_nan(p.car_body_disp.get(k).map(|e| e.max * 1e3)),
-            or_nan(p.car_body_acc.get(k).map(|e| e.abs_max().0)),
-            or_nan(wheels().map(|w| w.iter().map(|e| e.max).fold(f64::NEG_INFINITY, f64::max) / 1e3)),
-            or_nan(wheels().map(|w| w.iter().map(|e| e.min).fold(f64::INFINITY, f64::min) / 1e3)),
-        ]);
-    }
-    numbers.into_boxed_slice()
 }
 
 /// A study's peak table filled a case at a time, as cases end, in any order: a run holds
-/// the table's own columns and no outcome ([`TableRows::finish`] makes the table).
+/// the columns the report reads and spills the rest ([`TableRows::finish`] makes the
+/// table).
 #[derive(Debug)]
 pub struct TableRows {
     /// Each row's case index, for finding a case's row.
@@ -178,12 +189,15 @@ pub struct TableRows {
     /// A warning every case of the study has is the study's: given once, in the summary
     /// (computed over the whole study, so that a shard's rows are the study's rows).
     study_wide: HashSet<String>,
-    /// Each peak column's values, then their times, then the window's start and end.
+    /// Each peak column's values, then the window's start and end.
     peaks: Vec<Numbers>,
-    /// The [`PER_POINT`] columns of each extra bridge point, as many as the most any case has.
-    points: Vec<[Numbers; PER_POINT]>,
-    /// The [`PER_VEHICLE`] columns of each vehicle, as many as the most any case has.
-    vehicles: Vec<[Numbers; PER_VEHICLE]>,
+    /// Every row's numbers, where they were spilled (`None` for a case not, or not yet, run).
+    spill: RowSpill,
+    spilled: Vec<Option<RowAt>>,
+    /// The most extra bridge points any case has: a table has as many sets of columns.
+    extra_points: usize,
+    /// The most vehicles any case has.
+    vehicles: usize,
     /// `None` for a case not (yet) run.
     status: Vec<Option<Text>>,
     message: Vec<Option<Text>>,
@@ -195,6 +209,8 @@ pub struct TableRows {
     /// the same sum whatever order the cases ended or a merge read them in, and a case
     /// filled twice counted once.
     solve_s: Vec<f64>,
+    /// A row's bytes as it is spilled.
+    scratch: Vec<u8>,
 }
 
 /// Finds the row of a case index: by bisection when the cases are in index order (a
@@ -222,10 +238,27 @@ impl RowIndex {
     }
 }
 
-/// A finished [`TableRows`].
+/// Where a column of the whole table comes from.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    /// Column `k` of the report's table.
+    Report(usize),
+    /// A number of each spilled row.
+    Spilled(Cell),
+}
+
+/// A finished [`TableRows`]: the report's table in memory, and every column of the
+/// table to write a few thousand rows at a time ([`FilledTable::rows`]).
 #[derive(Debug)]
 pub struct FilledTable {
+    /// The columns the report reads: every column of the table but the peak times, the
+    /// extra bridge points and the vehicles of a train (a study's bounds are on peak
+    /// columns; `vtb check` reads the files).
     pub table: PeakTable,
+    /// Every column of the table, in the files' order, and where it comes from.
+    columns: Vec<(String, Source)>,
+    spill: RowSpill,
+    spilled: Vec<Option<RowAt>>,
     /// Indices of the cases in which a wheel lost contact under a law that does not let
     /// go (the model's rigid contact no longer holds), in the cases' order.
     pub contact_lost: Vec<usize>,
@@ -234,20 +267,33 @@ pub struct FilledTable {
 }
 
 impl TableRows {
-    /// An empty table of `cases` (of `study`).
+    /// An empty table of `cases` (of `study`), its spilled numbers kept in a buffer.
     pub fn new(study: &Study, cases: &[StudyCase]) -> Self {
+        Self::with_spill(study, cases, RowSpill::in_memory())
+    }
+
+    /// An empty table of `cases` (of `study`), its spilled numbers kept in a file in
+    /// `dir` that has no name (the output folder: a file system with room for the table).
+    pub fn spilled_into(study: &Study, cases: &[StudyCase], dir: &std::path::Path) -> std::io::Result<Self> {
+        Ok(Self::with_spill(study, cases, RowSpill::in_folder(dir)?))
+    }
+
+    fn with_spill(study: &Study, cases: &[StudyCase], spill: RowSpill) -> Self {
         let n = cases.len();
         Self {
             rows: RowIndex::of(cases),
             study_wide: super::warnings::shared_warnings(&study.cases),
-            peaks: vec![Numbers::empty(n); points_at()],
-            points: vec![],
-            vehicles: vec![],
+            peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + 2],
+            spill,
+            spilled: vec![None; n],
+            extra_points: 0,
+            vehicles: 0,
             status: vec![None; n],
             message: vec![None; n],
             texts: Interner::default(),
             contact_lost: vec![false; n],
             solve_s: vec![0.0; n],
+            scratch: vec![],
         }
     }
 
@@ -269,34 +315,23 @@ impl TableRows {
     pub fn add(&mut self, case: &StudyCase, outcome: &CaseOutcome) {
         let Some(r) = self.rows.row(case.index) else { return };
         let row = CaseRow::of(case, outcome);
-        let n = self.status.len();
+        let p = PEAK_COLUMNS.len();
         for (k, column) in self.peaks.iter_mut().enumerate() {
-            column.set(r, row.cell(k));
+            let cell = if k < p { Cell::Peak(k) } else { Cell::Window(k - p) };
+            column.set(r, row.numbers.get(cell));
         }
-        while self.points.len() + 1 < row.n_points {
-            self.points.push(std::array::from_fn(|_| Numbers::empty(n)));
-        }
-        for (k, columns) in self.points.iter_mut().enumerate() {
-            for (j, column) in columns.iter_mut().enumerate() {
-                column.set(r, row.point(k + 1, j));
-            }
-        }
-        while self.vehicles.len() < row.n_vehicles {
-            self.vehicles.push(std::array::from_fn(|_| Numbers::empty(n)));
-        }
-        for (k, columns) in self.vehicles.iter_mut().enumerate() {
-            for (j, column) in columns.iter_mut().enumerate() {
-                column.set(r, row.vehicle(k, j));
-            }
-        }
-        let (status, message) = match (row.ran(), row.error()) {
-            (true, _) => {
-                let mut texts: Vec<String> = row.contact_loss_note().map(str::to_string).into_iter().collect();
+        self.extra_points = self.extra_points.max(row.numbers.n_points.saturating_sub(1));
+        self.vehicles = self.vehicles.max(row.numbers.n_vehicles);
+        row.numbers.encode(&mut self.scratch);
+        self.spilled[r] = Some(self.spill.push(&self.scratch));
+        let (status, message) = match &row.outcome {
+            Ok(note) => {
+                let mut texts: Vec<String> = note.as_deref().map(str::to_string).into_iter().collect();
                 texts
                     .extend(case.facts.warnings.iter().map(|w| w.to_string()).filter(|w| !self.study_wide.contains(w)));
                 (STATUS_OK, texts.join("; "))
             }
-            (false, error) => (STATUS_FAILED, error.unwrap_or_default().to_string()),
+            Err(error) => (STATUS_FAILED, error.to_string()),
         };
         self.status[r] = Some(self.texts.text(status));
         self.message[r] = Some(self.texts.text(&message));
@@ -308,50 +343,132 @@ impl TableRows {
     /// rows filled so far: `case_index`, `case`, the parameter columns, the peak columns
     /// (then one set per extra bridge point and per vehicle of a train), `status`,
     /// `message`, the peak times. A case never filled is a failed row, "not run".
-    pub fn finish(self, study: &Study, cases: &[StudyCase]) -> FilledTable {
-        let mut columns = vec![
-            ("case_index".to_string(), ColumnData::Index(cases.iter().map(|c| c.index as u64).collect())),
-            ("case".to_string(), ColumnData::Text(cases.iter().map(|c| Some(c.name.clone())).collect())),
+    pub fn finish(self, study: &Study, cases: &[StudyCase]) -> std::io::Result<FilledTable> {
+        enum Column {
+            Held(ColumnData),
+            Spilled(Cell),
+        }
+        let mut columns: Vec<(String, Column)> = vec![
+            ("case_index".into(), Column::Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
+            ("case".into(), Column::Held(ColumnData::Text(cases.iter().map(|c| Some(c.name.clone())).collect()))),
         ];
-        columns.extend(super::table::parameter_columns(study, cases));
-        columns.extend(super::table::frequency_columns(cases));
+        let held = |(name, data): (String, ColumnData)| (name, Column::Held(data));
+        columns.extend(super::table::parameter_columns(study, cases).into_iter().map(held));
+        columns.extend(super::table::frequency_columns(cases).into_iter().map(held));
         let mut peaks = self.peaks.into_iter();
         for col in PEAK_COLUMNS {
-            columns.push((col.name.to_string(), ColumnData::Number(peaks.next().unwrap_or_default())));
+            columns.push((col.name.into(), Column::Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
         }
-        for (k, [disp, acc, acc_en]) in self.points.into_iter().enumerate() {
-            let k = k + 1;
-            columns.push((format!("bridge_p{k}_disp_mm"), ColumnData::Number(disp)));
-            columns.push((format!("bridge_p{k}_acc_ms2"), ColumnData::Number(acc)));
-            columns.push((format!("bridge_p{k}_acc_en_ms2"), ColumnData::Number(acc_en)));
+        for k in 1..=self.extra_points {
+            for (j, suffix) in POINT_COLUMNS.iter().enumerate() {
+                columns.push((format!("bridge_p{k}_{suffix}"), Column::Spilled(Cell::Point(k, j))));
+            }
         }
         // Per vehicle of a train of more than one.
-        if self.vehicles.len() > 1 {
-            for (k, [disp, acc, max, min]) in self.vehicles.into_iter().enumerate() {
-                columns.push((format!("vehicle{k}_car_body_disp_mm"), ColumnData::Number(disp)));
-                columns.push((format!("vehicle{k}_car_body_acc_ms2"), ColumnData::Number(acc)));
-                columns.push((format!("vehicle{k}_contact_max_kn"), ColumnData::Number(max)));
-                columns.push((format!("vehicle{k}_contact_min_kn"), ColumnData::Number(min)));
+        if self.vehicles > 1 {
+            for k in 0..self.vehicles {
+                for (j, suffix) in VEHICLE_COLUMNS.iter().enumerate() {
+                    columns.push((format!("vehicle{k}_{suffix}"), Column::Spilled(Cell::Vehicle(k, j))));
+                }
             }
         }
         let mut texts = self.texts;
         let mut not_run = |v: Option<Text>, text: &str| Some(v.unwrap_or_else(|| texts.text(text)));
         let status = self.status.into_iter().map(|s| not_run(s, STATUS_FAILED)).collect();
         let message = self.message.into_iter().map(|m| not_run(m, "not run")).collect();
-        columns.push(("status".into(), ColumnData::Text(status)));
-        columns.push(("message".into(), ColumnData::Text(message)));
+        columns.push(("status".into(), Column::Held(ColumnData::Text(status))));
+        columns.push(("message".into(), Column::Held(ColumnData::Text(message))));
         // Times to the resolution of each case's time step, without float noise.
-        for col in PEAK_COLUMNS {
-            columns.push((format!("{}_t_s", col.name), ColumnData::Number(peaks.next().unwrap_or_default())));
+        for (k, col) in PEAK_COLUMNS.iter().enumerate() {
+            columns.push((format!("{}_t_s", col.name), Column::Spilled(Cell::PeakTime(k))));
         }
-        columns.push((WINDOW_START.into(), ColumnData::Number(peaks.next().unwrap_or_default())));
-        columns.push((WINDOW_END.into(), ColumnData::Number(peaks.next().unwrap_or_default())));
+        for name in [WINDOW_START, WINDOW_END] {
+            columns.push((name.into(), Column::Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
+        }
+        let mut report = vec![];
+        let columns = columns
+            .into_iter()
+            .map(|(name, column)| match column {
+                Column::Held(data) => {
+                    report.push((name.clone(), data));
+                    (name, Source::Report(report.len() - 1))
+                }
+                Column::Spilled(cell) => (name, Source::Spilled(cell)),
+            })
+            .collect();
         let contact_lost =
             cases.iter().zip(&self.contact_lost).filter(|(_, lost)| **lost).map(|(c, _)| c.index).collect();
-        FilledTable {
-            table: PeakTable { columns },
+        Ok(FilledTable {
+            table: PeakTable { columns: report },
+            columns,
+            spill: self.spill,
+            spilled: self.spilled,
             contact_lost,
             solver_time_s: self.solve_s.iter().fold(0.0, |sum, t| sum + t),
+        })
+    }
+}
+
+/// The numbers `cells` of the spilled `rows`, one column each (empty cells for a row
+/// never filled).
+fn read_cells(
+    spill: &RowSpill,
+    spilled: &[Option<RowAt>],
+    rows: std::ops::Range<usize>,
+    cells: &[Cell],
+) -> std::io::Result<Vec<Numbers>> {
+    let mut columns = vec![Numbers::empty(rows.len()); cells.len()];
+    let mut bytes = vec![];
+    for (i, r) in rows.enumerate() {
+        let Some(at) = spilled[r] else { continue };
+        spill.read(at, &mut bytes)?;
+        let numbers = RowNumbers::decode(&bytes).ok_or_else(|| {
+            std::io::Error::new(std::io::ErrorKind::InvalidData, format!("row {r} of the spilled table is damaged"))
+        })?;
+        for (column, cell) in columns.iter_mut().zip(cells) {
+            column.set(i, numbers.get(*cell));
         }
+    }
+    Ok(columns)
+}
+
+impl FilledTable {
+    pub fn n_rows(&self) -> usize {
+        self.spilled.len()
+    }
+
+    /// Every column of the table, for `rows` only.
+    pub fn rows(&self, rows: std::ops::Range<usize>) -> std::io::Result<PeakTable> {
+        let cells: Vec<Cell> = self
+            .columns
+            .iter()
+            .filter_map(|(_, s)| match s {
+                Source::Spilled(cell) => Some(*cell),
+                Source::Report(_) => None,
+            })
+            .collect();
+        let mut read = read_cells(&self.spill, &self.spilled, rows.clone(), &cells)?.into_iter();
+        let columns = self
+            .columns
+            .iter()
+            .map(|(name, source)| {
+                let data = match source {
+                    Source::Report(k) => self.table.columns[*k].1.slice(rows.clone()),
+                    Source::Spilled(_) => ColumnData::Number(read.next().unwrap_or_default()),
+                };
+                (name.clone(), data)
+            })
+            .collect();
+        Ok(PeakTable { columns })
+    }
+
+    /// Every column of the table, every row.
+    pub fn whole(&self) -> std::io::Result<PeakTable> {
+        self.rows(0..self.n_rows())
+    }
+
+    /// Rows that could not be spilled to the file and were kept in memory instead.
+    pub fn held_rows(&self) -> usize {
+        self.spill.held()
     }
 }

@@ -111,6 +111,15 @@ impl ColumnData {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+
+    /// Cells `rows`, as a column of their own.
+    pub fn slice(&self, rows: std::ops::Range<usize>) -> Self {
+        match self {
+            ColumnData::Index(v) => ColumnData::Index(v[rows].to_vec()),
+            ColumnData::Number(v) => ColumnData::Number(v.slice(rows).collect()),
+            ColumnData::Text(v) => ColumnData::Text(v[rows].to_vec()),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -133,11 +142,19 @@ impl PeakTable {
     /// extra bridge point and per vehicle of a train), `status`, `message`, the peak times
     /// ([`super::rows::TableRows`], which a run fills as its cases end).
     pub fn from_outcomes(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
-        super::rows::TableRows::filled_with(study, cases, outcomes).finish(study, cases).table
+        let filled = super::rows::TableRows::filled_with(study, cases, outcomes).finish(study, cases);
+        // The spill of a table filled this way is a buffer, which neither fails to take a
+        // row nor to give it back.
+        filled.and_then(|f| f.whole()).expect("a table spilled to memory reads back")
     }
 
     pub fn n_rows(&self) -> usize {
         self.columns.first().map_or(0, |(_, c)| c.len())
+    }
+
+    /// Rows `rows`, as a table of their own.
+    pub fn slice(&self, rows: std::ops::Range<usize>) -> Self {
+        Self { columns: self.columns.iter().map(|(name, data)| (name.clone(), data.slice(rows.clone()))).collect() }
     }
 
     pub fn column(&self, name: &str) -> Option<&ColumnData> {

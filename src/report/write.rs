@@ -32,6 +32,8 @@ pub struct TableFacts {
 /// What was written, for the caller to report.
 #[derive(Debug)]
 pub struct Written {
+    /// The columns the report reads ([`super::rows::FilledTable::table`]); the files
+    /// have every column.
     pub table: PeakTable,
     /// The statistics over the random-track samples, for a sampled study.
     pub stats: Option<PeakTable>,
@@ -53,7 +55,11 @@ pub fn write_results(
     rows: TableRows,
     facts: &TableFacts,
 ) -> Result<Written> {
-    let FilledTable { table, contact_lost, solver_time_s } = rows.finish(study, cases);
+    let filled = rows.finish(study, cases).map_err(|e| anyhow::anyhow!("cannot read the table's spilled rows: {e}"))?;
+    // Every column, from the spill a chunk of rows at a time: the report reads fewer.
+    let meta = super::parquet::TableMetadata::of(study);
+    parquet::write_tables_in_chunks(folder.root(), "peaks", filled.n_rows(), &|r| Ok(filled.rows(r)?), &meta)?;
+    let FilledTable { table, contact_lost, solver_time_s, .. } = filled;
     // Tension under rigid contact leaves the model; a wheel off the rail under a law that
     // lets go is within it.
     let lost: std::collections::HashSet<usize> = contact_lost.into_iter().collect();
@@ -66,7 +72,6 @@ pub fn write_results(
         cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.to_string()).collect();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(&contact_loss_cases));
-    parquet::write_tables(folder.root(), &table, &super::parquet::TableMetadata::of(study))?;
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
@@ -86,7 +91,6 @@ pub fn write_results(
     }
     match &stats {
         Some(stats) => {
-            let meta = super::parquet::TableMetadata::of(study);
             parquet::write_named_tables(folder.root(), super::stats::STATS_STEM, stats, &meta)?;
             summary_text.push_str(&super::stats::summary_section(stats, &study.columns));
         }
