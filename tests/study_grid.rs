@@ -130,22 +130,32 @@ fn bad_studies_are_refused_with_file_line_and_key() {
 
 /// A study keeps no model (`study::case`): each case's is built again when it runs. Built
 /// again, it must be the model the expansion checked and took the case's facts from, bit
-/// for bit (the facts hold the fingerprint of the model's JSON).
+/// for bit (the case holds the fingerprint of the model's JSON).
 #[test]
 fn every_shipped_case_builds_again_to_the_model_its_facts_came_from() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
-    let mut checked = 0;
+    let (mut checked, mut copies) = (0, 0);
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "toml") {
             continue;
         }
         let s = Study::load(&path).unwrap();
+        // Cases with equal facts share one copy.
+        let shared: std::collections::HashSet<*const vtb::study::CaseFacts> =
+            s.cases.iter().map(|c| std::sync::Arc::as_ptr(&c.facts)).collect();
+        let distinct: std::collections::HashSet<String> = s.cases.iter().map(|c| format!("{:?}", c.facts)).collect();
+        assert_eq!(shared.len(), distinct.len(), "{}: one copy of each distinct facts", path.display());
+        copies += shared.len();
         for c in &s.cases {
             let model = c.model().unwrap();
-            assert_eq!(vtb::study::CaseFacts::of(&model), c.facts, "{}: case {}", path.display(), c.name);
+            assert_eq!(vtb::study::CaseFacts::of(&model), *c.facts, "{}: case {}", path.display(), c.name);
+            assert_eq!(vtb::study::model_fingerprint(&model), c.fingerprint, "{}: case {}", path.display(), c.name);
         }
         checked += s.cases.len();
     }
     assert!(checked > 1000, "{checked} cases");
+    // Speeds, trains and time steps differ between cases; dip depths, void lengths and
+    // random samples do not change what the report reads (807 copies for 2,495 cases).
+    assert!(2 * copies < checked, "{copies} copies of the facts for {checked} cases");
 }

@@ -120,7 +120,7 @@ pub fn plan_batches(cases: &[StudyCase], max: usize) -> Vec<Vec<usize>> {
     // keys themselves and runs cases that differ one by one.
     let mut by_key: HashMap<u64, usize> = HashMap::new();
     for (i, c) in cases.iter().enumerate() {
-        match (max > 1).then_some(c.facts.batch_key).flatten() {
+        match (max > 1).then_some(c.batch_key).flatten() {
             Some(key) => match by_key.get(&key) {
                 Some(&g) => groups[g].push(i),
                 None => {

@@ -16,6 +16,7 @@ use crate::response::columns::Needs;
 use crate::solve::checks::Warning;
 use crate::solve::deck_band::BridgeFrequencies;
 use crate::solve::{BatchKey, ValidCase};
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// One case of a study, ready to run.
@@ -25,8 +26,14 @@ pub struct StudyCase {
     pub index: usize,
     /// The explicit case's name, or the index.
     pub name: std::sync::Arc<str>,
-    /// What the tables, charts and summary read of the case's model.
-    pub facts: CaseFacts,
+    /// What the tables, charts and summary read of the case's model: shared by the cases
+    /// that have the same ([`SharedFacts`]).
+    pub facts: Arc<CaseFacts>,
+    /// FNV-1a of the model's JSON and vtb's version ([`model_fingerprint`]; written out by
+    /// [`super::fingerprint::case_fingerprint`]).
+    pub fingerprint: u64,
+    /// The digest of the case's [`BatchKey`]; `None` for a case that runs alone.
+    pub batch_key: Option<u64>,
     /// The study's grid and this case's point in it: the model, built again on demand.
     recipe: Recipe,
 }
@@ -65,10 +72,6 @@ pub struct CaseFacts {
     /// What the model lacks of [`NEEDS`], one bit each: the peak columns it cannot give
     /// a value.
     lacks: u8,
-    /// FNV-1a of the model's JSON and vtb's version ([`super::fingerprint::case_fingerprint`]).
-    pub fingerprint: u64,
-    /// The digest of the case's [`BatchKey`]; `None` for a case that runs alone.
-    pub batch_key: Option<u64>,
 }
 
 /// The [`Needs`] a model may lack, in the order of [`CaseFacts::lacks`].
@@ -78,8 +81,6 @@ impl CaseFacts {
     /// The facts of a checked model.
     pub fn of(valid: &ValidCase) -> Self {
         let case = valid.case();
-        let model = serde_json::to_string(case).unwrap_or_default();
-        let fingerprint = super::fingerprint::fnv1a(format!("vtb {}\n{model}", env!("CARGO_PKG_VERSION")).as_bytes());
         Self {
             speed_m_per_s: case.run.speed_m_per_s,
             time_step_s: valid.run_time_step_s(),
@@ -93,8 +94,6 @@ impl CaseFacts {
             paper_table1_row: crate::model::preset::paper_table1_row(case).and_then(|r| u8::try_from(r).ok()),
             warnings: valid.warnings().to_vec(),
             lacks: NEEDS.iter().enumerate().filter(|(_, n)| n.check(case).is_err()).map(|(k, _)| 1 << k).sum(),
-            fingerprint,
-            batch_key: BatchKey::of(case).map(|k| k.digest()),
         }
     }
 
@@ -112,10 +111,51 @@ impl CaseFacts {
     }
 }
 
+/// FNV-1a of a checked model's JSON and vtb's version: a record is reused only for the
+/// same model.
+pub fn model_fingerprint(valid: &ValidCase) -> u64 {
+    let model = serde_json::to_string(valid.case()).unwrap_or_default();
+    super::fingerprint::fnv1a(format!("vtb {}\n{model}", env!("CARGO_PKG_VERSION")).as_bytes())
+}
+
+/// Each distinct [`CaseFacts`] of a study once. Cases that differ only in what the report
+/// does not read of them (a dip's depth, a pad's stiffness) share one: at the case limit
+/// a copy each was about 25 MB (`docs/benchmarks.md`, "The table spilled").
+#[derive(Debug, Default)]
+pub(super) struct SharedFacts(HashMap<u64, Vec<Arc<CaseFacts>>>);
+
+impl SharedFacts {
+    /// The shared copy of `facts`.
+    pub(super) fn share(&mut self, facts: CaseFacts) -> Arc<CaseFacts> {
+        // Equal facts print alike; the print is only a hash, equality decides.
+        let same = self.0.entry(super::fingerprint::fnv1a(format!("{facts:?}").as_bytes())).or_default();
+        if let Some(shared) = same.iter().find(|f| ***f == facts) {
+            return Arc::clone(shared);
+        }
+        let shared = Arc::new(facts);
+        same.push(Arc::clone(&shared));
+        shared
+    }
+}
+
 impl StudyCase {
-    pub(super) fn new(index: usize, name: String, valid: &ValidCase, grid: &Arc<Grid>, at: (usize, usize)) -> Self {
+    pub(super) fn new(
+        index: usize,
+        name: String,
+        valid: &ValidCase,
+        facts: &mut SharedFacts,
+        grid: &Arc<Grid>,
+        at: (usize, usize),
+    ) -> Self {
         let recipe = Recipe { grid: Arc::clone(grid), entry: at.0, flat: at.1 };
-        Self { index, name: name.into(), facts: CaseFacts::of(valid), recipe }
+        Self {
+            index,
+            name: name.into(),
+            facts: facts.share(CaseFacts::of(valid)),
+            fingerprint: model_fingerprint(valid),
+            batch_key: BatchKey::of(valid.case()).map(|k| k.digest()),
+            recipe,
+        }
     }
 
     /// The case's value of study column `k` (`None` where the case does not set it).

@@ -337,6 +337,7 @@ impl Grid {
 fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut Report) -> Vec<StudyCase> {
     let mut cases = Vec::with_capacity(n_cases);
     let mut refused = Refusals::default();
+    let mut facts = super::case::SharedFacts::default();
     let per_entry = grid.per_entry();
     for (e, (entry_name, sets)) in grid.entries.iter().enumerate() {
         for flat in 0..per_entry {
@@ -344,7 +345,7 @@ fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut 
             let assignments = grid.assignments(e, flat);
             let name = grid_case_name(entry_name, &assignments[sets.len()..]);
             match grid.build_from(&assignments) {
-                Ok(valid) => cases.push(StudyCase::new(index, name, &valid, grid, (e, flat))),
+                Ok(valid) => cases.push(StudyCase::new(index, name, &valid, &mut facts, grid, (e, flat))),
                 Err(error) => {
                     // An apply error names its study keys; a model error its parameters.
                     let (message, keys) = match error {

@@ -23,7 +23,7 @@ fn fnv1a_more(hash: u64, bytes: &[u8]) -> u64 {
 
 /// Fingerprint of what a case computes: its model and the vtb version that computes it.
 pub fn case_fingerprint(case: &StudyCase) -> String {
-    format!("{:016x}", case.facts.fingerprint)
+    format!("{:016x}", case.fingerprint)
 }
 
 /// Fingerprint of the expanded study: its parameter columns and, per case in order, its
