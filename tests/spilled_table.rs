@@ -75,8 +75,9 @@ fn expected(p: &CasePeaks, dt: f64, column: &str) -> Option<f64> {
 
 /// TEST GOAL: a wide table of more than two writes of rows, spilled to a file while it
 /// fills, is written whole: every spilled cell of every row is the case's own number bit
-/// for bit (empty for a failed case and a case never filled), the report's table holds
-/// the rest of the columns, the same as the files', and the spill leaves no file behind.
+/// for bit (empty for a failed case and a case never filled), as is each message; the
+/// report's table holds the rest of the columns, the same as the files', and the failed
+/// rows' messages; the spill leaves no file behind.
 #[test]
 fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
     let dir = scratch("wide");
@@ -134,8 +135,15 @@ fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
     let names: Vec<&str> = report.columns.iter().map(|(n, _)| n.as_str()).collect();
     let others: Vec<&str> = file.columns.iter().map(|(n, _)| n.as_str()).filter(|n| !spilled.contains(n)).collect();
     assert_eq!(names, others);
-    for (name, data) in &report.columns {
+    for (name, data) in report.columns.iter().filter(|(name, _)| name != "message") {
         assert_eq!(Some(data), file.column(name), "{name}");
+    }
+    // Of the messages, the report keeps the failed rows' (the files have every one).
+    let messages = report.texts("message").unwrap();
+    assert_eq!(messages.len(), n);
+    for (r, message) in messages.iter().enumerate() {
+        let want = [failed, never].contains(&r).then(|| file.texts("message").unwrap()[r].clone()).flatten();
+        assert_eq!(*message, want, "message of row {r}");
     }
     // The spill has no name in the folder, and leaves nothing there.
     let mut left: Vec<String> =

@@ -5,9 +5,9 @@
 //! `--resume` fill it the same way, reading one record at a time.
 //!
 //! Of each row only what the report reads stays in memory: the peaks, the peak window,
-//! the status and message. The rest of the numbers (the
-//! peak times, the extra bridge points, each vehicle of a train) are spilled
-//! ([`super::spill`]) and read back a few thousand rows at a time when the table's files
+//! the status, and the message of a failed row. The rest of the numbers (the
+//! peak times, the extra bridge points, each vehicle of a train) and the messages are
+//! spilled ([`super::spill`]) and read back a few thousand rows at a time when the table's files
 //! are written ([`FilledTable::rows`]), so that what a run holds per case does not grow
 //! with the table's width (`docs/benchmarks.md`, "The table spilled").
 
@@ -123,31 +123,47 @@ impl RowNumbers {
         };
         self.numbers.get(at).copied().filter(|v| v.is_finite())
     }
+}
 
-    /// As bytes: the three counts (u32, little-endian), then each number's bits.
-    fn encode(&self, out: &mut Vec<u8>) {
+/// What a row keeps out of memory: its numbers and its message (both read back for the
+/// files; the report reads the messages of failed rows only, which stay in memory too).
+#[derive(Debug, Clone, PartialEq)]
+struct SpilledRow {
+    numbers: RowNumbers,
+    message: Box<str>,
+}
+
+impl SpilledRow {
+    /// As bytes: four counts (u32, little-endian: numbers, bridge points, vehicles, the
+    /// message's bytes), each number's bits, the message's UTF-8.
+    fn encode(numbers: &RowNumbers, message: &str, out: &mut Vec<u8>) {
         out.clear();
-        for n in [self.numbers.len(), self.n_points, self.n_vehicles] {
+        for n in [numbers.numbers.len(), numbers.n_points, numbers.n_vehicles, message.len()] {
             out.extend_from_slice(&(n as u32).to_le_bytes());
         }
-        for v in &self.numbers {
+        for v in &numbers.numbers {
             out.extend_from_slice(&v.to_bits().to_le_bytes());
         }
+        out.extend_from_slice(message.as_bytes());
     }
 
-    /// The numbers [`RowNumbers::encode`] wrote, bit for bit; `None` if `bytes` are not such a row.
+    /// The row [`SpilledRow::encode`] wrote, bit for bit; `None` if `bytes` are not such a row.
     fn decode(bytes: &[u8]) -> Option<Self> {
         let count = |k: usize| -> Option<usize> {
             Some(u32::from_le_bytes(bytes.get(4 * k..4 * k + 4)?.try_into().ok()?) as usize)
         };
-        let (len, n_points, n_vehicles) = (count(0)?, count(1)?, count(2)?);
-        let body = bytes.get(12..)?;
-        if body.len() != 8 * len {
+        let (len, n_points, n_vehicles, text_len) = (count(0)?, count(1)?, count(2)?, count(3)?);
+        let body = bytes.get(16..)?;
+        if body.len() != 8 * len + text_len {
             return None;
         }
-        let numbers =
-            body.chunks_exact(8).map(|b| f64::from_bits(u64::from_le_bytes(b.try_into().unwrap_or([0; 8])))).collect();
-        Some(Self { numbers, n_points, n_vehicles })
+        let (numbers, text) = body.split_at(8 * len);
+        let numbers = numbers
+            .chunks_exact(8)
+            .map(|b| f64::from_bits(u64::from_le_bytes(b.try_into().unwrap_or([0; 8]))))
+            .collect();
+        let message = std::str::from_utf8(text).ok()?.into();
+        Some(Self { numbers: RowNumbers { numbers, n_points, n_vehicles }, message })
     }
 }
 
@@ -200,6 +216,7 @@ pub struct TableRows {
     vehicles: usize,
     /// `None` for a case not (yet) run.
     status: Vec<Option<Text>>,
+    /// The message of each failed row (the others' are spilled).
     message: Vec<Option<Text>>,
     /// The status and message texts, each once: most rows share theirs.
     texts: Interner,
@@ -243,9 +260,20 @@ impl RowIndex {
 enum Source {
     /// Column `k` of the report's table.
     Report(usize),
-    /// A number of each spilled row.
-    Spilled(Cell),
+    /// Each spilled row.
+    Spilled(Spilled),
 }
+
+/// A column read from the spilled rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Spilled {
+    Number(Cell),
+    /// The row's message ("not run" for a row never filled).
+    Message,
+}
+
+/// The message of a case that never ran.
+const NOT_RUN: &str = "not run";
 
 /// A finished [`TableRows`]: the report's table in memory, and every column of the
 /// table to write a few thousand rows at a time ([`FilledTable::rows`]).
@@ -253,7 +281,8 @@ enum Source {
 pub struct FilledTable {
     /// The columns the report reads: every column of the table but the peak times, the
     /// extra bridge points and the vehicles of a train (a study's bounds are on peak
-    /// columns; `vtb check` reads the files).
+    /// columns; `vtb check` reads the files); its `message` column has the failed rows'
+    /// messages only.
     pub table: PeakTable,
     /// Every column of the table, in the files' order, and where it comes from.
     columns: Vec<(String, Source)>,
@@ -322,8 +351,6 @@ impl TableRows {
         }
         self.extra_points = self.extra_points.max(row.numbers.n_points.saturating_sub(1));
         self.vehicles = self.vehicles.max(row.numbers.n_vehicles);
-        row.numbers.encode(&mut self.scratch);
-        self.spilled[r] = Some(self.spill.push(&self.scratch));
         let (status, message) = match &row.outcome {
             Ok(note) => {
                 let mut texts: Vec<String> = note.as_deref().map(str::to_string).into_iter().collect();
@@ -333,8 +360,12 @@ impl TableRows {
             }
             Err(error) => (STATUS_FAILED, error.to_string()),
         };
+        SpilledRow::encode(&row.numbers, &message, &mut self.scratch);
+        self.spilled[r] = Some(self.spill.push(&self.scratch));
         self.status[r] = Some(self.texts.text(status));
-        self.message[r] = Some(self.texts.text(&message));
+        // Only a failed row's message is read by the report (at the case limit the others,
+        // a contact-loss note and the case's warnings each, are tens of MB).
+        self.message[r] = (status == STATUS_FAILED).then(|| self.texts.text(&message));
         self.contact_lost[r] = row.contact_lost;
         self.solve_s[r] = row.solve_s;
     }
@@ -346,7 +377,7 @@ impl TableRows {
     pub fn finish(self, study: &Study, cases: &[StudyCase]) -> std::io::Result<FilledTable> {
         enum Column {
             Held(ColumnData),
-            Spilled(Cell),
+            Spilled(Spilled),
         }
         let mut columns: Vec<(String, Column)> = vec![
             ("case_index".into(), Column::Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
@@ -361,26 +392,36 @@ impl TableRows {
         }
         for k in 1..=self.extra_points {
             for (j, suffix) in POINT_COLUMNS.iter().enumerate() {
-                columns.push((format!("bridge_p{k}_{suffix}"), Column::Spilled(Cell::Point(k, j))));
+                columns.push((format!("bridge_p{k}_{suffix}"), Column::Spilled(Spilled::Number(Cell::Point(k, j)))));
             }
         }
         // Per vehicle of a train of more than one.
         if self.vehicles > 1 {
             for k in 0..self.vehicles {
                 for (j, suffix) in VEHICLE_COLUMNS.iter().enumerate() {
-                    columns.push((format!("vehicle{k}_{suffix}"), Column::Spilled(Cell::Vehicle(k, j))));
+                    columns
+                        .push((format!("vehicle{k}_{suffix}"), Column::Spilled(Spilled::Number(Cell::Vehicle(k, j)))));
                 }
             }
         }
         let mut texts = self.texts;
         let mut not_run = |v: Option<Text>, text: &str| Some(v.unwrap_or_else(|| texts.text(text)));
-        let status = self.status.into_iter().map(|s| not_run(s, STATUS_FAILED)).collect();
-        let message = self.message.into_iter().map(|m| not_run(m, "not run")).collect();
+        let (status, failed): (Vec<_>, Vec<_>) = self
+            .status
+            .into_iter()
+            .zip(self.message)
+            .map(|(s, m)| match s {
+                Some(s) => (Some(s), m),
+                None => (not_run(None, STATUS_FAILED), not_run(None, NOT_RUN)),
+            })
+            .unzip();
         columns.push(("status".into(), Column::Held(ColumnData::Text(status))));
-        columns.push(("message".into(), Column::Held(ColumnData::Text(message))));
+        // The report's table keeps the failed rows' messages; the files have every one.
+        let mut report_messages = Some(ColumnData::Text(failed));
+        columns.push(("message".into(), Column::Spilled(Spilled::Message)));
         // Times to the resolution of each case's time step, without float noise.
         for (k, col) in PEAK_COLUMNS.iter().enumerate() {
-            columns.push((format!("{}_t_s", col.name), Column::Spilled(Cell::PeakTime(k))));
+            columns.push((format!("{}_t_s", col.name), Column::Spilled(Spilled::Number(Cell::PeakTime(k)))));
         }
         for name in [WINDOW_START, WINDOW_END] {
             columns.push((name.into(), Column::Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
@@ -393,7 +434,11 @@ impl TableRows {
                     report.push((name.clone(), data));
                     (name, Source::Report(report.len() - 1))
                 }
-                Column::Spilled(cell) => (name, Source::Spilled(cell)),
+                Column::Spilled(Spilled::Message) => {
+                    report.push((name.clone(), report_messages.take().unwrap_or(ColumnData::Text(vec![]))));
+                    (name, Source::Spilled(Spilled::Message))
+                }
+                Column::Spilled(spilled) => (name, Source::Spilled(spilled)),
             })
             .collect();
         let contact_lost =
@@ -409,24 +454,36 @@ impl TableRows {
     }
 }
 
-/// The numbers `cells` of the spilled `rows`, one column each (empty cells for a row
+/// The columns `wanted` of the spilled `rows` (empty cells, and "not run", for a row
 /// never filled).
-fn read_cells(
+fn read_spilled(
     spill: &RowSpill,
     spilled: &[Option<RowAt>],
     rows: std::ops::Range<usize>,
-    cells: &[Cell],
-) -> std::io::Result<Vec<Numbers>> {
-    let mut columns = vec![Numbers::empty(rows.len()); cells.len()];
+    wanted: &[Spilled],
+) -> std::io::Result<Vec<ColumnData>> {
+    let n = rows.len();
+    let mut texts = Interner::default();
+    let mut columns: Vec<ColumnData> = wanted
+        .iter()
+        .map(|w| match w {
+            Spilled::Number(_) => ColumnData::Number(Numbers::empty(n)),
+            Spilled::Message => ColumnData::Text(vec![Some(texts.text(NOT_RUN)); n]),
+        })
+        .collect();
     let mut bytes = vec![];
     for (i, r) in rows.enumerate() {
         let Some(at) = spilled[r] else { continue };
         spill.read(at, &mut bytes)?;
-        let numbers = RowNumbers::decode(&bytes).ok_or_else(|| {
+        let row = SpilledRow::decode(&bytes).ok_or_else(|| {
             std::io::Error::new(std::io::ErrorKind::InvalidData, format!("row {r} of the spilled table is damaged"))
         })?;
-        for (column, cell) in columns.iter_mut().zip(cells) {
-            column.set(i, numbers.get(*cell));
+        for (column, w) in columns.iter_mut().zip(wanted) {
+            match (column, w) {
+                (ColumnData::Number(v), Spilled::Number(cell)) => v.set(i, row.numbers.get(*cell)),
+                (ColumnData::Text(v), Spilled::Message) => v[i] = Some(texts.text(&row.message)),
+                _ => {}
+            }
         }
     }
     Ok(columns)
@@ -439,22 +496,22 @@ impl FilledTable {
 
     /// Every column of the table, for `rows` only.
     pub fn rows(&self, rows: std::ops::Range<usize>) -> std::io::Result<PeakTable> {
-        let cells: Vec<Cell> = self
+        let wanted: Vec<Spilled> = self
             .columns
             .iter()
             .filter_map(|(_, s)| match s {
-                Source::Spilled(cell) => Some(*cell),
+                Source::Spilled(w) => Some(*w),
                 Source::Report(_) => None,
             })
             .collect();
-        let mut read = read_cells(&self.spill, &self.spilled, rows.clone(), &cells)?.into_iter();
+        let mut read = read_spilled(&self.spill, &self.spilled, rows.clone(), &wanted)?.into_iter();
         let columns = self
             .columns
             .iter()
             .map(|(name, source)| {
                 let data = match source {
                     Source::Report(k) => self.table.columns[*k].1.slice(rows.clone()),
-                    Source::Spilled(_) => ColumnData::Number(read.next().unwrap_or_default()),
+                    Source::Spilled(_) => read.next().unwrap_or(ColumnData::Text(vec![])),
                 };
                 (name.clone(), data)
             })
