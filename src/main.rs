@@ -3,6 +3,14 @@ use std::process::ExitCode;
 use vtb::app::EXIT_USAGE;
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so printing into a pipe whose reader has gone (`vtb run
+    // --dry-run | head`) would panic; with the default action the process ends quietly,
+    // as other command-line tools do. Files are not pipes: a run's writes are unaffected.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match vtb::cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -201,3 +201,34 @@ fn progress_bar_on_a_terminal_only() {
     let piped = String::from_utf8_lossy(&o.stderr);
     assert!(!piped.contains("/4 cases"), "no bar on a pipe: {piped:?}");
 }
+
+/// TEST GOAL: a listing read only in part (`vtb run --dry-run | head -1`) ends the
+/// process quietly, as other command-line tools do, not with a panic on the closed pipe.
+#[test]
+fn a_reader_that_stops_early_ends_vtb_without_a_panic() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("pipe");
+    // Enough cases that the listing outgrows a pipe's buffer (64 KiB).
+    let study = dir.join("many.toml");
+    std::fs::write(
+        &study,
+        TINY.replace("values = [100, 150]", "range = { start = 50.0, stop = 350.0, step = 0.1 }")
+            .replace("BRIDGE_MAX", "10.0"),
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vtb"))
+        .args(["run", study.to_str().unwrap(), "--dry-run", "--quiet"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    assert!(first.starts_with("tiny: 6002 cases"), "{first}");
+    // The reader is gone: the rest of the listing meets a closed pipe.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "ended by SIGPIPE: {:?}", out.status);
+}
