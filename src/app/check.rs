@@ -32,7 +32,6 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let same_study = fingerprint.is_some_and(|f| *f == crate::study::fingerprint::study_fingerprint(&study));
     let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
     // Tension under rigid contact, as the rows say it (a run warns of it the same way).
-    let labels = table.case_labels();
     let status = table.texts("status").unwrap_or(&[]);
     let lost: Vec<String> = table
         .texts("message")
@@ -43,7 +42,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
             status.get(*i).is_some_and(|s| s.as_deref() == Some(STATUS_OK))
                 && m.as_deref().is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
         })
-        .map(|(i, _)| labels[i].clone())
+        .map(|(i, _)| table.case_label(i))
         .collect();
     warnings.extend(crate::report::warnings::contact_loss_warning(&lost));
     if !args.quiet {

@@ -99,7 +99,6 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
 /// Every violation, case by case in table order, bounds in file order. Bounds on a
 /// statistic are not checked here (see [`check_statistic_bounds`]).
 pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
-    let labels = table.case_labels();
     let status = table.texts("status");
     let mut out = vec![];
     if table.n_rows() == 0 {
@@ -136,7 +135,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
             };
             let mut push = |breach| {
                 out.push(Violation {
-                    case: Some(labels[row].clone()),
+                    case: Some(table.case_label(row)),
                     bound: k,
                     column: b.column.clone(),
                     breach,

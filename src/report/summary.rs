@@ -86,11 +86,11 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
     }
     let failed = table.failed_rows();
     if !failed.is_empty() {
-        let labels = table.case_labels();
         let msgs = table.texts("message").unwrap_or(&[]);
         let _ = writeln!(s, "\n## Failed cases\n");
         for &i in &failed {
-            let _ = writeln!(s, "- case {}: {}", labels[i], msgs.get(i).cloned().flatten().unwrap_or_default());
+            let _ =
+                writeln!(s, "- case {}: {}", table.case_label(i), msgs.get(i).cloned().flatten().unwrap_or_default());
         }
     }
     s
@@ -212,7 +212,7 @@ fn bounds_section(bounds: &[Bound], violations: &[Violation]) -> String {
 
 /// `label (param = value, ...)` of row `i`.
 fn describe(table: &PeakTable, i: usize) -> String {
-    let labels = table.case_labels();
+    let label = table.case_label(i);
     let mut parts = vec![];
     // The parameter columns sit between `case` and the first peak column.
     for (name, _) in table.columns.iter().skip(2) {
@@ -228,7 +228,7 @@ fn describe(table: &PeakTable, i: usize) -> String {
             parts.push(format!("{name} = {v}"));
         }
     }
-    if parts.is_empty() { labels[i].clone() } else { format!("{} ({})", labels[i], parts.join(", ")) }
+    if parts.is_empty() { label } else { format!("{label} ({})", parts.join(", ")) }
 }
 
 /// Beside the paper's printed Table 1: for each row that is the paper's example of one of
@@ -239,13 +239,12 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
     if rows.is_empty() {
         return String::new();
     }
-    let labels = table.case_labels();
     let mut s =
         "\n## Beside the paper's Table 1\n\nThe paper's printed values, vtb's on the same model, mesh and step, and \
                  their difference (vtb - paper) / paper. Why some rows differ, and what a converged mesh and step \
                  give: [docs/paper-table1.md](../../docs/paper-table1.md).\n\n"
             .to_string();
-    let head: Vec<String> = rows.iter().map(|(r, _)| format!("{} paper | vtb | diff", labels[*r])).collect();
+    let head: Vec<String> = rows.iter().map(|(r, _)| format!("{} paper | vtb | diff", table.case_label(*r))).collect();
     let _ = writeln!(s, "| response | {} |", head.join(" | "));
     let _ = writeln!(s, "|---|{}", "---|---|---|".repeat(rows.len()));
     for (k, name) in PAPER_TABLE1_COLUMNS.iter().enumerate() {

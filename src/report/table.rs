@@ -175,7 +175,15 @@ impl PeakTable {
         }
     }
 
-    /// The `case` label of each row.
+    /// The `case` label of row `r` (its number when the table has no `case` column).
+    pub fn case_label(&self, r: usize) -> String {
+        match self.texts("case") {
+            Some(v) => v.get(r).cloned().flatten().as_deref().unwrap_or_default().to_string(),
+            None => r.to_string(),
+        }
+    }
+
+    /// The `case` label of each row (for a few rows: [`PeakTable::case_label`] labels one).
     pub fn case_labels(&self) -> Vec<String> {
         self.texts("case").map_or_else(
             || (0..self.n_rows()).map(|i| i.to_string()).collect(),

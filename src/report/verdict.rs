@@ -178,13 +178,12 @@ pub struct VerdictInputs<'a> {
 impl Verdict {
     pub fn new(inputs: VerdictInputs) -> Self {
         let VerdictInputs { study, table, stats, bounds, violations, warnings, deny_warnings } = inputs;
-        let labels = table.case_labels();
         let messages = table.texts("message").unwrap_or(&[]);
         let failed_cases: Vec<FailedCase> = table
             .failed_rows()
             .into_iter()
             .map(|i| FailedCase {
-                case: labels[i].clone(),
+                case: table.case_label(i),
                 message: messages.get(i).and_then(|m| m.as_deref()).unwrap_or_default().to_string(),
             })
             .collect();
@@ -390,7 +389,7 @@ fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: 
     let (worst_case, worst_value) = match worst {
         Some(v) => (Some(v.case.clone().unwrap_or_else(|| "(no rows)".into())), v.value()),
         None => match (closest, table) {
-            (Some((row, v, _)), Some(t)) => (Some(t.case_labels()[row].clone()), Some(v)),
+            (Some((row, v, _)), Some(t)) => (Some(t.case_label(row)), Some(v)),
             _ => (None, None),
         },
     };
