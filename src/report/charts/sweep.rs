@@ -46,6 +46,30 @@ fn labels(table: &PeakTable, column: &str) -> Result<Vec<Label>, String> {
         .collect())
 }
 
+/// A grouping column's distinct values in order of appearance, and each row's as an
+/// index into them: 4 bytes a row, where a label each was 16 (at the case limit the
+/// grouping of one chart's parameters held 8 MB).
+struct Grouping {
+    values: Vec<Label>,
+    of_row: Vec<u32>,
+}
+
+fn grouping(table: &PeakTable, column: &str) -> Result<Grouping, String> {
+    let labels = labels(table, column)?;
+    let mut index: HashMap<&Label, u32> = HashMap::new();
+    let mut values = vec![];
+    let of_row = labels
+        .iter()
+        .map(|l| {
+            *index.entry(l).or_insert_with(|| {
+                values.push(Rc::clone(l));
+                (values.len() - 1) as u32
+            })
+        })
+        .collect();
+    Ok(Grouping { values, of_row })
+}
+
 /// A group's words in a legend or a subtitle: words alone, numbers as `name=value`
 /// (as case names are made), joined by commas.
 fn group_words(parts: &[(&str, &str, bool)]) -> String {
@@ -123,13 +147,6 @@ pub const MAX_LINES: usize = 10;
 /// (and the summary says so): `vtb plot --by` draws any choice.
 pub const MAX_PARTS: usize = 24;
 
-/// Distinct values of `column`, in order of appearance.
-fn distinct(values: &[Label]) -> Vec<&Label> {
-    // A set, not a scan of what was seen: a study's rows are up to 100,000.
-    let mut seen: HashSet<&Label> = HashSet::new();
-    values.iter().filter(|v| seen.insert(v)).collect()
-}
-
 /// The charts of a study and the ones it could not draw, with why.
 #[derive(Debug, Default)]
 pub struct StudyCharts {
@@ -172,40 +189,40 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
             continue;
         }
         // The other parameters that vary, with their values per row.
-        let mut others: Vec<(&str, Vec<Label>)> = vec![];
+        let mut others: Vec<(&str, Grouping)> = vec![];
         for p in parameters.iter().filter(|p| *p != x) {
-            if let Ok(l) = labels(table, p)
-                && distinct(&l).len() > 1
+            if let Ok(g) = grouping(table, p)
+                && g.values.len() > 1
             {
-                others.push((p.as_str(), l));
+                others.push((p.as_str(), g));
             }
         }
         let key =
-            |r: usize, cols: &[&(&str, Vec<Label>)]| -> Vec<Label> { cols.iter().map(|(_, l)| l[r].clone()).collect() };
+            |r: usize, cols: &[&(&str, Grouping)]| -> Vec<u32> { cols.iter().map(|(_, g)| g.of_row[r]).collect() };
         // The distinct keys of `rows`, in order of first appearance.
-        let groups_of = |rows: &[usize], cols: &[&(&str, Vec<Label>)]| -> Vec<Vec<Label>> {
-            let mut seen: HashSet<Vec<Label>> = HashSet::new();
+        let groups_of = |rows: &[usize], cols: &[&(&str, Grouping)]| -> Vec<Vec<u32>> {
+            let mut seen: HashSet<Vec<u32>> = HashSet::new();
             rows.iter().map(|&r| key(r, cols)).filter(|k| seen.insert(k.clone())).collect()
         };
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
-        let all_cols: Vec<&(&str, Vec<Label>)> = others.iter().collect();
+        let all_cols: Vec<&(&str, Grouping)> = others.iter().collect();
         // Facet by the parameter with the fewest values when one chart would hold too
         // many lines and another parameter is left to draw the lines; never by the
         // statistic of random samples, whose mean and p95 lines belong together.
         let facet = (groups_of(&all_rows, &all_cols).len() > MAX_LINES && others.len() >= 2)
-            .then(|| {
-                (0..others.len()).filter(|&k| others[k].0 != STATISTIC).min_by_key(|&k| distinct(&others[k].1).len())
-            })
+            .then(|| (0..others.len()).filter(|&k| others[k].0 != STATISTIC).min_by_key(|&k| others[k].1.values.len()))
             .flatten();
-        let line_cols: Vec<&(&str, Vec<Label>)> =
+        let line_cols: Vec<&(&str, Grouping)> =
             others.iter().enumerate().filter(|(j, _)| Some(*j) != facet).map(|(_, o)| o).collect();
         let by: Vec<&str> = line_cols.iter().map(|(n, _)| *n).collect();
         // (facet value, rows) for each chart's rows before splitting.
         let facets: Vec<(Option<&Label>, Vec<usize>)> = match facet {
             None => vec![(None, all_rows.clone())],
-            Some(k) => distinct(&others[k].1)
-                .into_iter()
-                .map(|v| (Some(v), all_rows.iter().copied().filter(|&r| &others[k].1[r] == v).collect()))
+            Some(k) => (0..others[k].1.values.len())
+                .map(|v| {
+                    let rows = all_rows.iter().copied().filter(|&r| others[k].1.of_row[r] as usize == v).collect();
+                    (Some(&others[k].1.values[v]), rows)
+                })
                 .collect(),
         };
         // Each facet's lines in parts of at most MAX_LINES, near-equal.
@@ -216,8 +233,10 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         for (v, rows) in &facets {
             let mut lines = groups_of(rows, &line_cols);
             if let Some(k) = statistic_at {
+                // By the values' words, as the legend reads them.
                 lines.sort_by_key(|l| {
-                    let mut rest = l.clone();
+                    let mut rest: Vec<Label> =
+                        l.iter().zip(&line_cols).map(|(&v, (_, g))| Rc::clone(&g.values[v as usize])).collect();
                     let stat = rest.remove(k);
                     (rest, stat)
                 });
@@ -228,7 +247,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 per += 1;
             }
             // Each row to the part of its line: line k is in part k / per.
-            let line_of: HashMap<&Vec<Label>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
+            let line_of: HashMap<&Vec<u32>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
             let mut mine: Vec<Vec<usize>> = vec![vec![]; lines.len().div_ceil(per)];
             for &r in rows {
                 if let Some(&k) = line_of.get(&key(r, &line_cols)) {
