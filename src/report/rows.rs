@@ -1,5 +1,5 @@
 //! The peak table filled a case at a time as a run's cases end ([`TableRows`]), from
-//! each case's row of numbers ([`CaseRow`]): `vtb run` holds no outcome, each outcome
+//! each case's row of numbers: `vtb run` holds no outcome, each outcome
 //! (about 2.5 KB with its [`CasePeaks`]) dropped once its row is filled and its record is
 //! in the journal (`docs/benchmarks.md`, "Memory at the case limit"). `vtb merge` and
 //! `--resume` fill it the same way, reading one record at a time.
@@ -522,10 +522,5 @@ impl FilledTable {
     /// Every column of the table, every row.
     pub fn whole(&self) -> std::io::Result<PeakTable> {
         self.rows(0..self.n_rows())
-    }
-
-    /// Rows that could not be spilled to the file and were kept in memory instead.
-    pub fn held_rows(&self) -> usize {
-        self.spill.held()
     }
 }

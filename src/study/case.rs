@@ -120,7 +120,7 @@ pub fn model_fingerprint(valid: &ValidCase) -> u64 {
 
 /// Each distinct [`CaseFacts`] of a study once. Cases that differ only in what the report
 /// does not read of them (a dip's depth, a pad's stiffness) share one: at the case limit
-/// a copy each was about 25 MB (`docs/benchmarks.md`, "The table spilled").
+/// a copy each was about 12 MB (`docs/benchmarks.md`, "The table spilled").
 #[derive(Debug, Default)]
 pub(super) struct SharedFacts(HashMap<u64, Vec<Arc<CaseFacts>>>);
 
