@@ -374,7 +374,7 @@ impl TableRows {
     /// rows filled so far: `case_index`, `case`, the parameter columns, the peak columns
     /// (then one set per extra bridge point and per vehicle of a train), `status`,
     /// `message`, the peak times. A case never filled is a failed row, "not run".
-    pub fn finish(self, study: &Study, cases: &[StudyCase]) -> std::io::Result<FilledTable> {
+    pub fn finish(self, study: &Study, cases: &[StudyCase]) -> FilledTable {
         enum Column {
             Held(ColumnData),
             Spilled(Spilled),
@@ -443,14 +443,14 @@ impl TableRows {
             .collect();
         let contact_lost =
             cases.iter().zip(&self.contact_lost).filter(|(_, lost)| **lost).map(|(c, _)| c.index).collect();
-        Ok(FilledTable {
+        FilledTable {
             table: PeakTable { columns: report },
             columns,
             spill: self.spill,
             spilled: self.spilled,
             contact_lost,
             solver_time_s: self.solve_s.iter().fold(0.0, |sum, t| sum + t),
-        })
+        }
     }
 }
 

@@ -145,7 +145,7 @@ impl PeakTable {
         let filled = super::rows::TableRows::filled_with(study, cases, outcomes).finish(study, cases);
         // The spill of a table filled this way is a buffer, which neither fails to take a
         // row nor to give it back.
-        filled.and_then(|f| f.whole()).expect("a table spilled to memory reads back")
+        filled.whole().expect("a table spilled to memory reads back")
     }
 
     pub fn n_rows(&self) -> usize {

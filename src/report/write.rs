@@ -55,10 +55,11 @@ pub fn write_results(
     rows: TableRows,
     facts: &TableFacts,
 ) -> Result<Written> {
-    let filled = rows.finish(study, cases).map_err(|e| anyhow::anyhow!("cannot read the table's spilled rows: {e}"))?;
+    let filled = rows.finish(study, cases);
     // Every column, from the spill a chunk of rows at a time: the report reads fewer.
     let meta = super::parquet::TableMetadata::of(study);
-    parquet::write_tables_in_chunks(folder.root(), "peaks", filled.n_rows(), &|r| Ok(filled.rows(r)?), &meta)?;
+    let chunk = |r| filled.rows(r).map_err(|e| anyhow::anyhow!("cannot read the table's spilled rows: {e}"));
+    parquet::write_tables_in_chunks(folder.root(), "peaks", filled.n_rows(), &chunk, &meta)?;
     let FilledTable { table, contact_lost, solver_time_s, .. } = filled;
     // Tension under rigid contact leaves the model; a wheel off the rail under a law that
     // lets go is within it.
