@@ -33,7 +33,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
     // Tension under rigid contact, as the rows say it (a run warns of it the same way).
     let status = table.texts("status").unwrap_or(&[]);
-    let lost: Vec<String> = table
+    let lost: Vec<crate::report::table::Text> = table
         .texts("message")
         .unwrap_or(&[])
         .iter()
@@ -42,7 +42,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
             status.get(*i).is_some_and(|s| s.as_deref() == Some(STATUS_OK))
                 && m.as_deref().is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
         })
-        .map(|(i, _)| table.case_label(i))
+        .map(|(i, _)| table.case_text(i))
         .collect();
     warnings.extend(crate::report::warnings::contact_loss_warning(&lost));
     if !args.quiet {
@@ -55,7 +55,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
         table: &table,
         stats: stats.as_ref(),
         bounds: study.bounds(),
-        violations: &violations,
+        violations,
         warnings: &warnings,
         deny_warnings: args.deny_warnings,
     });

@@ -22,6 +22,7 @@ use crate::report::warnings::{WarningNote, case_warnings, shared_warnings};
 use crate::report::write::{self, TableFacts};
 use crate::study::{Problem, Study, StudyCase, StudyError};
 use anyhow::{Context, Result, bail};
+use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -91,7 +92,7 @@ fn write_results(
     args: &VerdictArgs,
     extra_warnings: Vec<WarningNote>,
 ) -> Result<Verdict> {
-    let written = write::write_results(folder, study, cases, rows, facts)?;
+    let mut written = write::write_results(folder, study, cases, rows, facts)?;
     let mut warnings = written.warnings.clone();
     warnings.extend(extra_warnings);
     if !args.quiet {
@@ -105,7 +106,7 @@ fn write_results(
         table: &written.table,
         stats: written.stats.as_ref(),
         bounds: study.bounds(),
-        violations: &written.violations,
+        violations: std::mem::take(&mut written.violations),
         warnings: &warnings,
         deny_warnings: args.deny_warnings,
     });
@@ -132,7 +133,8 @@ fn write_results(
 fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, time_s: f64) -> Result<ExitCode> {
     let verdict = &mut verdict;
     if let Some(file) = &args.junit {
-        crate::report::atomic::write_text(file, &verdict.to_junit(time_s))
+        // Written as it is made: with a failure per case it is hundreds of MB.
+        crate::report::atomic::write_atomically(file, |w| Ok(verdict.write_junit(time_s, w)?))
             .with_context(|| format!("cannot write the JUnit report {}", file.display()))?;
         verdict.outputs.insert("junit".into(), file.display().to_string());
     }
@@ -151,7 +153,8 @@ fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, time_s: f64) -> Resu
     }
     eprintln!("{}", verdict.verdict_line());
     if args.json {
-        println!("{}", verdict.to_json());
+        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+        verdict.write_json(&mut out).and_then(|()| writeln!(out)).and_then(|()| out.flush())?;
     }
     Ok(ExitCode::from(verdict.exit_code))
 }

@@ -5,7 +5,7 @@
 //! that cannot be made has not been passed. A table without rows fails every bound.
 //! Failed rows are not checked here: they fail the run on their own (exit 1).
 
-use super::table::{PeakTable, STATUS_OK};
+use super::table::{Interner, PeakTable, STATUS_OK, Text};
 use crate::study::Bound;
 
 /// How one case is outside one bound.
@@ -15,20 +15,23 @@ pub enum Breach {
     Above { value: f64, limit: f64 },
     /// The value is below the bound's `min`.
     Below { value: f64, limit: f64 },
-    /// There is no value to check, and why.
-    Missing { why: String },
+    /// There is no value to check, and why (one text for every case that lacks it alike).
+    Missing { why: Text },
 }
 
-/// One case (or the whole table) outside one bound.
+/// One case (or the whole table) outside one bound. Its texts are shared (the case's
+/// label with the table, the column and clause with the bound's other violations): a
+/// study whose every case breaks its bounds holds 80 bytes a violation, not the texts
+/// each time (`docs/benchmarks.md`, "Memory whatever the study").
 #[derive(Debug, Clone, PartialEq)]
 pub struct Violation {
     /// The case's label; `None` for a table without rows.
-    pub case: Option<String>,
+    pub case: Option<Text>,
     /// Index of the bound in the study's list.
     pub bound: usize,
-    pub column: String,
+    pub column: Text,
     pub breach: Breach,
-    pub clause: Option<String>,
+    pub clause: Option<Text>,
 }
 
 impl Violation {
@@ -78,13 +81,13 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
             out.push(Violation {
                 case: None,
                 bound: k,
-                column: format!("{}_{stat}", b.column),
+                column: format!("{}_{stat}", b.column).into(),
                 breach: Breach::Missing {
                     why:
                         "the table has no random-track samples (no `sample` column), so there is no statistic to check"
                             .into(),
                 },
-                clause: b.clause.clone(),
+                clause: b.clause.as_deref().map(Text::from),
             });
             continue;
         };
@@ -101,18 +104,22 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
 pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
     let status = table.texts("status");
     let mut out = vec![];
+    // Each bound's column and clause once, shared by its violations.
+    let texts: Vec<(Text, Option<Text>)> =
+        bounds.iter().map(|b| (Text::from(b.column.as_str()), b.clause.as_deref().map(Text::from))).collect();
     if table.n_rows() == 0 {
-        for (k, b) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
+        for (k, _) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
             out.push(Violation {
                 case: None,
                 bound: k,
-                column: b.column.clone(),
+                column: texts[k].0.clone(),
                 breach: Breach::Missing { why: "the table has no rows".into() },
-                clause: b.clause.clone(),
+                clause: texts[k].1.clone(),
             });
         }
         return out;
     }
+    let mut whys = Interner::default();
     for row in 0..table.n_rows() {
         let ran = status.is_none_or(|s| s[row].as_deref() == Some(STATUS_OK));
         if !ran {
@@ -135,15 +142,15 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
             };
             let mut push = |breach| {
                 out.push(Violation {
-                    case: Some(table.case_label(row)),
+                    case: Some(table.case_text(row)),
                     bound: k,
-                    column: b.column.clone(),
+                    column: texts[k].0.clone(),
                     breach,
-                    clause: b.clause.clone(),
+                    clause: texts[k].1.clone(),
                 })
             };
             match value {
-                Err(why) => push(Breach::Missing { why }),
+                Err(why) => push(Breach::Missing { why: whys.text(&why) }),
                 Ok(v) => {
                     if let Some(hi) = b.max
                         && v > hi
@@ -160,4 +167,58 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::table::{ColumnData, Numbers};
+
+    /// A table of `n` cases, each with `bridge_disp_mm` = its row number, the last one
+    /// empty.
+    fn table(n: usize) -> PeakTable {
+        let names: Vec<Option<Text>> = (0..n).map(|r| Some(Text::from(format!("case {r}")))).collect();
+        let disp: Numbers = (0..n).map(|r| (r + 1 < n).then_some(r as f64)).collect();
+        PeakTable {
+            columns: vec![
+                ("case".into(), ColumnData::Text(names)),
+                ("bridge_disp_mm".into(), ColumnData::Number(disp)),
+                ("status".into(), ColumnData::Text(vec![Some(STATUS_OK.into()); n])),
+            ],
+        }
+    }
+
+    #[test]
+    fn violations_share_the_tables_labels_and_their_bounds_texts() {
+        let t = table(5);
+        let bound = Bound {
+            column: "bridge_disp_mm".into(),
+            max: Some(-1.0),
+            min: None,
+            statistic: None,
+            clause: Some("made up".into()),
+        };
+        let v = check_bounds(&t, &[bound.clone(), bound]);
+        // Every row breaks both bounds: four values above, one missing.
+        assert_eq!(v.len(), 10);
+        let labels = t.texts("case").unwrap();
+        for (k, v) in v.iter().enumerate() {
+            let row = k / 2;
+            assert!(std::sync::Arc::ptr_eq(v.case.as_ref().unwrap(), labels[row].as_ref().unwrap()), "row {row}");
+            assert_eq!(v.value(), (row < 4).then_some(row as f64));
+        }
+        // A bound's violations share its texts (rows 0, 1: the first bound's, then the second's).
+        let shared = |get: &dyn Fn(&Violation) -> Text| {
+            v.iter().skip(2).all(|w| std::sync::Arc::ptr_eq(&get(w), &get(&v[w.bound])))
+        };
+        assert!(shared(&|v| v.column.clone()));
+        assert!(shared(&|v| v.clause.clone().unwrap()));
+        let why = |v: &Violation| match &v.breach {
+            Breach::Missing { why } => Some(why.clone()),
+            _ => None,
+        };
+        let (a, b) = (why(&v[8]).unwrap(), why(&v[9]).unwrap());
+        assert!(std::sync::Arc::ptr_eq(&a, &b), "one text for one reason");
+        assert!(a.contains("empty"), "{a}");
+    }
 }

@@ -177,9 +177,15 @@ impl PeakTable {
 
     /// The `case` label of row `r` (its number when the table has no `case` column).
     pub fn case_label(&self, r: usize) -> String {
+        self.case_text(r).to_string()
+    }
+
+    /// The `case` label of row `r`, shared with the table's own cell: a label per row of
+    /// a verdict costs 16 bytes, not a copy of the name.
+    pub fn case_text(&self, r: usize) -> Text {
         match self.texts("case") {
-            Some(v) => v.get(r).cloned().flatten().as_deref().unwrap_or_default().to_string(),
-            None => r.to_string(),
+            Some(v) => v.get(r).cloned().flatten().unwrap_or_else(|| "".into()),
+            None => r.to_string().into(),
         }
     }
 

@@ -4,10 +4,11 @@
 //! Text only; the command prints and writes.
 
 use super::bounds::{Breach, Violation};
-use super::table::{PeakTable, STATUS_OK};
+use super::table::{PeakTable, STATUS_OK, Text};
 use super::warnings::WarningNote;
 use crate::study::Bound;
 use serde::Serialize;
+use std::io::Write;
 
 /// Version of the `--json` document's layout (README, "Verdicts for CI").
 pub const JSON_SCHEMA: &str = "vtb-verdict/1";
@@ -111,27 +112,49 @@ impl BoundResult {
     }
 }
 
-/// A case that failed, and why.
+/// A case that failed, and why (texts shared with the table).
 #[derive(Debug, Clone, Serialize)]
 pub struct FailedCase {
-    pub case: String,
-    pub message: String,
+    #[serde(serialize_with = "text")]
+    pub case: Text,
+    #[serde(serialize_with = "text")]
+    pub message: Text,
 }
 
-/// One violation as the JSON document gives it.
+/// One violation as the JSON document gives it (texts shared with the table and the
+/// bound).
 #[derive(Debug, Clone, Serialize)]
 pub struct ViolationRecord {
     /// The case's name; none for a table without rows.
-    pub case: Option<String>,
+    #[serde(serialize_with = "optional_text")]
+    pub case: Option<Text>,
     /// Position of the bound in the study's list.
     pub bound: usize,
-    pub column: String,
+    #[serde(serialize_with = "text")]
+    pub column: Text,
     /// `above`, `below` or `missing`.
     pub kind: &'static str,
     pub value: Option<f64>,
     pub limit: Option<f64>,
     /// Why a value is missing.
-    pub why: Option<String>,
+    #[serde(serialize_with = "optional_text")]
+    pub why: Option<Text>,
+}
+
+/// A shared text as the string it is (serde's own form for `Arc` needs its `rc` feature).
+fn text<S: serde::Serializer>(t: &Text, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(t)
+}
+
+fn violation_records<S: serde::Serializer>(violations: &[Violation], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(violations.iter().map(ViolationRecord::from))
+}
+
+fn optional_text<S: serde::Serializer>(t: &Option<Text>, s: S) -> Result<S::Ok, S::Error> {
+    match t {
+        Some(t) => s.serialize_some(&**t),
+        None => s.serialize_none(),
+    }
 }
 
 impl From<&Violation> for ViolationRecord {
@@ -155,7 +178,10 @@ pub struct Verdict {
     /// Rows of the table (cases).
     pub cases: usize,
     pub bounds: Vec<BoundResult>,
-    pub violations: Vec<ViolationRecord>,
+    /// Given as [`ViolationRecord`]s, each made as it is written: at a violation per
+    /// case of a large study, two copies would be tens of MB.
+    #[serde(serialize_with = "violation_records")]
+    pub violations: Vec<Violation>,
     pub failed_cases: Vec<FailedCase>,
     pub warnings: Vec<WarningNote>,
     pub deny_warnings: bool,
@@ -170,7 +196,7 @@ pub struct VerdictInputs<'a> {
     /// The statistics table of a sampled study, which bounds on a statistic are checked on.
     pub stats: Option<&'a PeakTable>,
     pub bounds: &'a [Bound],
-    pub violations: &'a [Violation],
+    pub violations: Vec<Violation>,
     pub warnings: &'a [WarningNote],
     pub deny_warnings: bool,
 }
@@ -183,8 +209,8 @@ impl Verdict {
             .failed_rows()
             .into_iter()
             .map(|i| FailedCase {
-                case: table.case_label(i),
-                message: messages.get(i).and_then(|m| m.as_deref()).unwrap_or_default().to_string(),
+                case: table.case_text(i),
+                message: messages.get(i).cloned().flatten().unwrap_or_else(|| "".into()),
             })
             .collect();
         let bounds: Vec<BoundResult> = bounds
@@ -192,7 +218,7 @@ impl Verdict {
             .enumerate()
             .map(|(k, b)| {
                 let on = if b.statistic.is_some() { stats } else { Some(table) };
-                bound_result(k, b, on, violations)
+                bound_result(k, b, on, &violations)
             })
             .collect();
         let outcome = if !failed_cases.is_empty() {
@@ -211,7 +237,7 @@ impl Verdict {
             study: study.to_string(),
             cases: table.n_rows(),
             bounds,
-            violations: violations.iter().map(ViolationRecord::from).collect(),
+            violations,
             failed_cases,
             warnings: warnings.to_vec(),
             deny_warnings,
@@ -251,71 +277,84 @@ impl Verdict {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// The JUnit XML report: one test suite for the study, a test case per bound that
-    /// holds, per (bound, case) outside it, per failed case and, with `--deny-warnings`,
-    /// per warning; the warnings otherwise in the suite's `system-out`.
+    /// The document `--json` prints, written to `w` as it is made: with a violation per
+    /// case of a large study it is hundreds of MB, which are never held at once.
+    pub fn write_json(&self, w: &mut impl Write) -> std::io::Result<()> {
+        serde_json::to_writer_pretty(&mut *w, self).map_err(std::io::Error::other)
+    }
+
+    /// The JUnit XML report ([`Verdict::write_junit`]) as a string.
     pub fn to_junit(&self, time_s: f64) -> String {
-        let mut cases: Vec<String> = vec![];
+        let mut bytes = vec![];
+        // Writing into memory does not fail.
+        let _ = self.write_junit(time_s, &mut bytes);
+        String::from_utf8(bytes).unwrap_or_default()
+    }
+
+    /// The JUnit XML report, written to `w` a test case at a time: one test suite for the
+    /// study, a test case per bound that holds, per (bound, case) outside it, per failed
+    /// case and, with `--deny-warnings`, per warning; the warnings otherwise in the
+    /// suite's `system-out`.
+    pub fn write_junit(&self, time_s: f64, w: &mut impl Write) -> std::io::Result<()> {
         let class = format!("vtb.{}", self.study);
+        let held = self.bounds.iter().filter(|b| b.passed || b.violations == 0).count();
+        let denied = if self.deny_warnings { self.warnings.len() } else { 0 };
+        // A suite is never empty: whether every case ran is a test of its own.
+        let ran = usize::from(self.failed_cases.is_empty());
+        let tests = held + self.violations.len() + ran + self.failed_cases.len() + denied;
+        let failures = self.violations.len() + denied;
+        let skipped = self.bounds.iter().filter(|b| !b.passed && b.violations == 0).count();
+        let errors = self.failed_cases.len();
+        writeln!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>")?;
+        writeln!(
+            w,
+            "<testsuites name=\"vtb\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" time=\"{time_s:.3}\">"
+        )?;
+        writeln!(
+            w,
+            "  <testsuite name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" skipped=\"{skipped}\" time=\"{time_s:.3}\">",
+            xml_escape(&class),
+        )?;
         for b in &self.bounds {
             let name = b.test_name();
             if b.passed {
-                cases.push(test_case(&class, &name, None));
+                w.write_all(test_case(&class, &name, None).as_bytes())?;
             } else if b.violations == 0 {
-                cases.push(test_case(&class, &name, Some(("skipped", "no row to check", ""))));
+                w.write_all(test_case(&class, &name, Some(("skipped", "no row to check", ""))).as_bytes())?;
             }
         }
-        for v in &self.violations {
+        for v in self.violations.iter().map(ViolationRecord::from) {
             let b = &self.bounds[v.bound];
             let case = v.case.as_deref().unwrap_or("(no rows)");
             let name = format!("{} / case {case}", b.test_name());
             let what = match (v.kind, v.value) {
                 ("missing", _) => format!("{} cannot be checked: {}", v.column, v.why.as_deref().unwrap_or("")),
                 (_, Some(x)) => format!("{} = {x} is {} {}", v.column, v.kind, v.limit.unwrap_or(f64::NAN)),
-                _ => v.column.clone(),
+                _ => v.column.to_string(),
             };
             let body = match &b.clause {
                 Some(c) => format!("{what} ({c})"),
-                None => what.clone(),
+                None => what,
             };
-            cases.push(test_case(&class, &name, Some(("failure", "bound exceeded", &body))));
+            w.write_all(test_case(&class, &name, Some(("failure", "bound exceeded", &body))).as_bytes())?;
         }
-        // A suite is never empty: whether every case ran is a test of its own.
-        if self.failed_cases.is_empty() {
-            cases.push(test_case(&class, &format!("all {} cases ran", self.cases), None));
+        if ran == 1 {
+            w.write_all(test_case(&class, &format!("all {} cases ran", self.cases), None).as_bytes())?;
         }
         for f in &self.failed_cases {
             let name = format!("case {}", f.case);
-            cases.push(test_case(&class, &name, Some(("error", "the case failed", &f.message))));
+            w.write_all(test_case(&class, &name, Some(("error", "the case failed", &f.message))).as_bytes())?;
         }
         if self.deny_warnings {
-            for w in &self.warnings {
-                let name = format!("warning {}", w.kind);
-                cases.push(test_case(&class, &name, Some(("failure", "warning denied", &w.text))));
+            for warning in &self.warnings {
+                let name = format!("warning {}", warning.kind);
+                w.write_all(test_case(&class, &name, Some(("failure", "warning denied", &warning.text))).as_bytes())?;
             }
         }
-        let failures = self.violations.len() + if self.deny_warnings { self.warnings.len() } else { 0 };
-        let skipped = self.bounds.iter().filter(|b| !b.passed && b.violations == 0).count();
         let out: Vec<String> =
             self.warnings.iter().map(|w| format!("warning: {} ({} cases)", w.text, w.cases)).collect();
-        let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        s.push_str(&format!(
-            "<testsuites name=\"vtb\" tests=\"{n}\" failures=\"{failures}\" errors=\"{errors}\" time=\"{time_s:.3}\">\n",
-            n = cases.len(),
-            errors = self.failed_cases.len()
-        ));
-        s.push_str(&format!(
-            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failures}\" errors=\"{}\" skipped=\"{skipped}\" time=\"{time_s:.3}\">\n",
-            xml_escape(&class),
-            cases.len(),
-            self.failed_cases.len()
-        ));
-        for c in &cases {
-            s.push_str(c);
-        }
-        s.push_str(&format!("    <system-out>{}</system-out>\n", xml_escape(&out.join("\n"))));
-        s.push_str("  </testsuite>\n</testsuites>\n");
-        s
+        writeln!(w, "    <system-out>{}</system-out>", xml_escape(&out.join("\n")))?;
+        writeln!(w, "  </testsuite>\n</testsuites>")
     }
 }
 
@@ -387,7 +426,7 @@ fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: 
         _ => None,
     });
     let (worst_case, worst_value) = match worst {
-        Some(v) => (Some(v.case.clone().unwrap_or_else(|| "(no rows)".into())), v.value()),
+        Some(v) => (Some(v.case.as_deref().unwrap_or("(no rows)").to_string()), v.value()),
         None => match (closest, table) {
             (Some((row, v, _)), Some(t)) => (Some(t.case_label(row)), Some(v)),
             _ => (None, None),

@@ -78,7 +78,7 @@ pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
 
 /// The warning for the cases (by name) in which a wheel went into tension under rigid
 /// contact; `None` when there are none. Each such row's `message` says when and where.
-pub fn contact_loss_warning(case_names: &[String]) -> Option<WarningNote> {
+pub fn contact_loss_warning(case_names: &[super::table::Text]) -> Option<WarningNote> {
     Some(WarningNote {
         kind: "contact_loss".into(),
         text: "a wheel lost contact (contact force below zero): rigid contact does not hold past that instant, so \
@@ -86,7 +86,7 @@ pub fn contact_loss_warning(case_names: &[String]) -> Option<WarningNote> {
                to fail such cases)"
             .into(),
         cases: case_names.len(),
-        first_case: case_names.first()?.clone(),
+        first_case: case_names.first()?.to_string(),
         every_case: false,
     })
 }

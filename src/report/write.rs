@@ -40,8 +40,8 @@ pub struct Written {
     pub violations: Vec<Violation>,
     /// Rows of cases that failed.
     pub failed: Vec<usize>,
-    /// Names of the cases in which a wheel lost contact.
-    pub contact_loss_cases: Vec<String>,
+    /// Names of the cases in which a wheel lost contact (shared with the study's cases).
+    pub contact_loss_cases: Vec<crate::report::table::Text>,
     /// Each kind of warning once (the cases' own, then contact loss), as the summary gives them.
     pub warnings: Vec<WarningNote>,
 }
@@ -69,8 +69,8 @@ pub fn write_results(
     violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
-    let contact_loss_cases: Vec<String> =
-        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.to_string()).collect();
+    let contact_loss_cases: Vec<super::table::Text> =
+        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.clone()).collect();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(&contact_loss_cases));
     let head = summary::SummaryHeader {
