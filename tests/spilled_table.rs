@@ -8,7 +8,7 @@ use vtb::report::StudyFolder;
 use vtb::report::number::round_time_s;
 use vtb::report::parquet::{ROWS_PER_WRITE, read_parquet};
 use vtb::report::rows::TableRows;
-use vtb::report::table::PeakTable;
+use vtb::report::table::{ColumnData, PeakTable};
 use vtb::report::write::{TableFacts, write_results};
 use vtb::response::columns::PEAK_COLUMNS;
 use vtb::response::{CaseOutcome, CasePeaks};
@@ -136,8 +136,14 @@ fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
     let others: Vec<&str> = file.columns.iter().map(|(n, _)| n.as_str()).filter(|n| !spilled.contains(n)).collect();
     assert_eq!(names, others);
     for (name, data) in report.columns.iter().filter(|(name, _)| name != "message") {
-        assert_eq!(Some(data), file.column(name), "{name}");
+        // The `case` column holds no names: they are made when read, as the file's text.
+        let cells = match data {
+            ColumnData::Names(_) => data.slice(0..n),
+            _ => data.clone(),
+        };
+        assert!(Some(&cells) == file.column(name), "{name}: the report's column differs from the file's");
     }
+    assert!(matches!(report.column("case"), Some(ColumnData::Names(_))), "the report's table holds no names");
     // Of the messages, the report keeps the failed rows' (the files have every one).
     let messages = report.texts("message").unwrap();
     assert_eq!(messages.len(), n);

@@ -80,7 +80,7 @@ values = [20, 30, 40]
 "
     );
     let s = study(&text).unwrap();
-    let names: Vec<&str> = s.cases.iter().map(|c| &*c.name).collect();
+    let names: Vec<String> = s.cases.iter().map(|c| c.name()).collect();
     assert_eq!(
         names,
         ["a speed_ms=20", "a speed_ms=30", "a speed_ms=40", "b speed_ms=20", "b speed_ms=30", "b speed_ms=40"]
@@ -149,8 +149,8 @@ fn every_shipped_case_builds_again_to_the_model_its_facts_came_from() {
         copies += shared.len();
         for c in &s.cases {
             let model = c.model().unwrap();
-            assert_eq!(vtb::study::CaseFacts::of(&model), *c.facts, "{}: case {}", path.display(), c.name);
-            assert_eq!(vtb::study::model_fingerprint(&model), c.fingerprint, "{}: case {}", path.display(), c.name);
+            assert_eq!(vtb::study::CaseFacts::of(&model), *c.facts, "{}: case {}", path.display(), c.name());
+            assert_eq!(vtb::study::model_fingerprint(&model), c.fingerprint, "{}: case {}", path.display(), c.name());
         }
         checked += s.cases.len();
     }

@@ -49,7 +49,7 @@ fn read_part(dir: &Path) -> Result<Part> {
 /// Names of the cases at `indices`, at most 20 of them.
 fn name_cases(study: &Study, indices: &[usize]) -> String {
     let mut names: Vec<String> =
-        indices.iter().take(20).map(|&i| study.cases.get(i).map_or(i.to_string(), |c| c.name.to_string())).collect();
+        indices.iter().take(20).map(|&i| study.cases.get(i).map_or(i.to_string(), |c| c.name())).collect();
     if indices.len() > 20 {
         names.push(format!("and {} more", indices.len() - 20));
     }
@@ -148,7 +148,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
         for &i in doubled.iter().take(20) {
             let where_: Vec<String> = found[i].iter().map(|&k| parts[k].dir().to_string()).collect();
-            why.push(format!("case {} is in {}", study.cases[i].name, where_.join(" and ")));
+            why.push(format!("case {} is in {}", study.cases[i].name(), where_.join(" and ")));
         }
         let message = format!("cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
         eprintln!("error: {message}");
@@ -164,7 +164,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         return Ok(ExitCode::from(code));
     }
     if let Some((i, k)) = of_another_model {
-        bail!("{}: the record of case {} is of another model", parts[k].dir(), study.cases[i].name);
+        bail!("{}: the record of case {} is of another model", parts[k].dir(), study.cases[i].name());
     }
 
     let folder = StudyFolder::new(out);

@@ -16,8 +16,9 @@ const SEGMENT_M: f64 = 1024.0;
 
 pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<ExitCode> {
     let study = load(path, false)?;
-    let Some(c) = study.cases.iter().find(|c| &*c.name == which || c.index.to_string() == which) else {
-        let hint = crate::study::source::did_you_mean(which, study.cases.iter().map(|c| &*c.name));
+    let Some(c) = study.cases.iter().find(|c| c.name() == which || c.index.to_string() == which) else {
+        let names: Vec<String> = study.cases.iter().map(|c| c.name()).collect();
+        let hint = crate::study::source::did_you_mean(which, names.iter().map(String::as_str));
         bail!("{}: no case `{which}`{hint}", path.display());
     };
     let model = c.model().map_err(anyhow::Error::msg)?;
@@ -36,9 +37,9 @@ pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<Ex
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
     parquet::write_histories(&base, &[("x_m".into(), &x), ("irregularity_m".into(), &r)])?;
-    eprintln!("case {}: {n} points, dx = {dx} m -> {}.csv, .parquet", c.name, base.display());
+    eprintln!("case {}: {n} points, dx = {dx} m -> {}.csv, .parquet", c.name(), base.display());
     if let Some(random) = &case.irregularities.random {
-        let chart = psd_chart(random, &c.name);
+        let chart = psd_chart(random, &c.name());
         let [png, svg] = write_chart(&base.with_file_name(format!("{}_psd", file_stem(&base))), &chart)?;
         eprintln!("chart {} and {}", png.display(), svg.display());
     }

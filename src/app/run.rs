@@ -254,7 +254,7 @@ fn print_dry_run(study: &Study, cases: &[StudyCase], shard: Option<(usize, usize
             .zip(c.values())
             .filter_map(|(n, v)| v.as_ref().map(|v| format!("{n} = {v}")))
             .collect();
-        println!("{:>6}  {}  {}", c.index, c.name, set.join(", "));
+        println!("{:>6}  {}  {}", c.index, c.name(), set.join(", "));
     }
 }
 
@@ -285,7 +285,7 @@ fn resumed(
                 let outcome = r.outcome(c.index);
                 if let Err(e) = journal.record(c, &outcome) {
                     first_error.get_or_insert_with(|| {
-                        format!("cannot record case {} in {}: {e}", c.name, journal.path().display())
+                        format!("cannot record case {} in {}: {e}", c.name(), journal.path().display())
                     });
                 }
                 rows.add(c, &outcome);

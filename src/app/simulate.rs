@@ -13,9 +13,10 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     let study = load(path, false)?;
     let mut chosen = vec![];
     for w in which {
-        let Some(c) = study.cases.iter().find(|c| *c.name == **w || c.index.to_string() == *w) else {
-            let names: Vec<&str> = study.cases.iter().take(10).map(|c| &*c.name).collect();
-            let hint = crate::study::source::did_you_mean(w, study.cases.iter().map(|c| &*c.name));
+        let Some(c) = study.cases.iter().find(|c| c.name() == **w || c.index.to_string() == *w) else {
+            let every: Vec<String> = study.cases.iter().map(|c| c.name()).collect();
+            let names: Vec<&str> = every.iter().take(10).map(String::as_str).collect();
+            let hint = crate::study::source::did_you_mean(w, every.iter().map(String::as_str));
             bail!("{}: no case `{w}`{hint} (cases are named like: {})", path.display(), names.join(", "));
         };
         chosen.push(c);
@@ -26,7 +27,7 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
     // name `dip_speed_ms=20` would otherwise write one file.
     let mut stems: Vec<String> = vec![];
     for c in &chosen {
-        let plain = c.name.replace(['/', '\\', ' '], "_");
+        let plain = c.name().replace(['/', '\\', ' '], "_");
         let stem = if stems.contains(&plain) { format!("{plain}_case{}", c.index) } else { plain };
         stems.push(stem);
     }
@@ -37,16 +38,16 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
             Ok(r) => r,
             // A case that fails to solve is a failed case (1), not bad input.
             Err(CaseError::Solve(e)) => {
-                eprintln!("failed: case {}: {e}", c.name);
+                eprintln!("failed: case {}: {e}", c.name());
                 return Ok(ExitCode::from(EXIT_FAILED));
             }
-            Err(e) => return Err(anyhow::anyhow!("case {}: {e}", c.name)),
+            Err(e) => return Err(anyhow::anyhow!("case {}: {e}", c.name())),
         };
         let h = r.histories.as_ref().context("histories were asked for")?;
         let base = out.join(stem);
         parquet::write_histories(&base, &history_columns(h))?;
-        eprintln!("case {}: {} steps -> {}.parquet, .csv", c.name, r.n_steps, base.display());
-        results.push((c.name.clone(), r));
+        eprintln!("case {}: {} steps -> {}.parquet, .csv", c.name(), r.n_steps, base.display());
+        results.push((c.name(), r));
     }
     let cases: Vec<CaseHistory> = results
         .iter()

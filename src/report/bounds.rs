@@ -5,7 +5,7 @@
 //! that cannot be made has not been passed. A table without rows fails every bound.
 //! Failed rows are not checked here: they fail the run on their own (exit 1).
 
-use super::table::{Interner, PeakTable, STATUS_OK, Text};
+use super::table::{ColumnData, Interner, PeakTable, STATUS_OK, Text};
 use crate::study::Bound;
 
 /// How one case is outside one bound.
@@ -19,19 +19,43 @@ pub enum Breach {
     Missing { why: Text },
 }
 
-/// One case (or the whole table) outside one bound. Its texts are shared (the case's
-/// label with the table, the column and clause with the bound's other violations): a
-/// study whose every case breaks its bounds holds 80 bytes a violation, not the texts
-/// each time (`docs/benchmarks.md`, "Memory whatever the study").
+/// One case (or the whole table) outside one bound. It names its case by row, and its
+/// texts are shared with the bound's other violations: a study whose every case breaks
+/// its bounds holds 72 bytes a violation, not a name and the texts each time
+/// (`docs/benchmarks.md`, "Memory whatever the study"). [`CaseLabels`] gives the name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Violation {
-    /// The case's label; `None` for a table without rows.
-    pub case: Option<Text>,
+    /// The case's row; `None` for a table without rows.
+    pub row: Option<usize>,
+    /// The row is one of the statistics table (a bound on a statistic), not of the peaks.
+    pub of_statistics: bool,
     /// Index of the bound in the study's list.
     pub bound: usize,
     pub column: Text,
     pub breach: Breach,
     pub clause: Option<Text>,
+}
+
+/// The labels of the rows that violations name: the `case` columns of the peak table
+/// and of the statistics table (names made when read, for a study's own table).
+#[derive(Debug, Clone, Default)]
+pub struct CaseLabels {
+    peaks: Option<ColumnData>,
+    statistics: Option<ColumnData>,
+}
+
+impl CaseLabels {
+    pub fn of(peaks: &PeakTable, statistics: Option<&PeakTable>) -> Self {
+        Self { peaks: peaks.column("case").cloned(), statistics: statistics.and_then(|t| t.column("case").cloned()) }
+    }
+
+    /// The label of the case (or the statistics row) `v` is about; `None` for a table
+    /// without rows.
+    pub fn case(&self, v: &Violation) -> Option<String> {
+        let row = v.row?;
+        let column = if v.of_statistics { &self.statistics } else { &self.peaks };
+        Some(column.as_ref().and_then(|c| c.label(row)).unwrap_or_else(|| row.to_string()))
+    }
 }
 
 impl Violation {
@@ -54,10 +78,8 @@ impl Violation {
 }
 
 impl std::fmt::Display for Violation {
+    /// What is wrong, without the case (its label is [`CaseLabels::case`]).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if let Some(case) = &self.case {
-            write!(f, "case {case}: ")?;
-        }
         match &self.breach {
             Breach::Above { value, limit } => write!(f, "{} = {value} > max = {limit}", self.column)?,
             Breach::Below { value, limit } => write!(f, "{} = {value} < min = {limit}", self.column)?,
@@ -79,7 +101,8 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
         let Some(stat) = &b.statistic else { continue };
         let Some(stats) = stats else {
             out.push(Violation {
-                case: None,
+                row: None,
+                of_statistics: true,
                 bound: k,
                 column: format!("{}_{stat}", b.column).into(),
                 breach: Breach::Missing {
@@ -92,9 +115,11 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
             continue;
         };
         let derived = Bound { column: format!("{}_{stat}", b.column), statistic: None, ..b.clone() };
-        out.extend(
-            check_bounds(stats, std::slice::from_ref(&derived)).into_iter().map(|v| Violation { bound: k, ..v }),
-        );
+        out.extend(check_bounds(stats, std::slice::from_ref(&derived)).into_iter().map(|v| Violation {
+            bound: k,
+            of_statistics: true,
+            ..v
+        }));
     }
     out
 }
@@ -110,7 +135,8 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
     if table.n_rows() == 0 {
         for (k, _) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
             out.push(Violation {
-                case: None,
+                row: None,
+                of_statistics: false,
                 bound: k,
                 column: texts[k].0.clone(),
                 breach: Breach::Missing { why: "the table has no rows".into() },
@@ -142,7 +168,8 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
             };
             let mut push = |breach| {
                 out.push(Violation {
-                    case: Some(table.case_text(row)),
+                    row: Some(row),
+                    of_statistics: false,
                     bound: k,
                     column: texts[k].0.clone(),
                     breach,
@@ -172,7 +199,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::table::{ColumnData, Numbers};
+    use crate::report::table::Numbers;
 
     /// A table of `n` cases, each with `bridge_disp_mm` = its row number, the last one
     /// empty.
@@ -189,7 +216,7 @@ mod tests {
     }
 
     #[test]
-    fn violations_share_the_tables_labels_and_their_bounds_texts() {
+    fn violations_name_their_rows_and_share_their_bounds_texts() {
         let t = table(5);
         let bound = Bound {
             column: "bridge_disp_mm".into(),
@@ -201,10 +228,11 @@ mod tests {
         let v = check_bounds(&t, &[bound.clone(), bound]);
         // Every row breaks both bounds: four values above, one missing.
         assert_eq!(v.len(), 10);
-        let labels = t.texts("case").unwrap();
+        let labels = CaseLabels::of(&t, None);
         for (k, v) in v.iter().enumerate() {
             let row = k / 2;
-            assert!(std::sync::Arc::ptr_eq(v.case.as_ref().unwrap(), labels[row].as_ref().unwrap()), "row {row}");
+            assert_eq!((v.row, v.of_statistics), (Some(row), false));
+            assert_eq!(labels.case(v), Some(format!("case {row}")));
             assert_eq!(v.value(), (row < 4).then_some(row as f64));
         }
         // A bound's violations share its texts (rows 0, 1: the first bound's, then the second's).

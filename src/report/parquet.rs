@@ -23,6 +23,7 @@ pub fn to_frame(table: &PeakTable) -> PolarsResult<DataFrame> {
             ColumnData::Text(v) => {
                 Column::new(name.as_str().into(), v.iter().map(Option::as_deref).collect::<Vec<_>>())
             }
+            ColumnData::Names(v) => Column::new(name.as_str().into(), v.iter().map(Some).collect::<Vec<_>>()),
         })
         .collect();
     DataFrame::new_infer_height(columns)

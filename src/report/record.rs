@@ -32,7 +32,7 @@ impl CaseRecord {
         };
         let mut record = Self {
             case_index: case.index,
-            case: case.name.to_string(),
+            case: case.name(),
             fingerprint: case_fingerprint(case),
             solve_s: outcome.solve_s,
             peaks,

@@ -381,7 +381,7 @@ impl TableRows {
         }
         let mut columns: Vec<(String, Column)> = vec![
             ("case_index".into(), Column::Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
-            ("case".into(), Column::Held(ColumnData::Text(cases.iter().map(|c| Some(c.name.clone())).collect()))),
+            ("case".into(), Column::Held(ColumnData::Names(crate::study::CaseNames::of(cases)))),
         ];
         let held = |(name, data): (String, ColumnData)| (name, Column::Held(data));
         columns.extend(super::table::parameter_columns(study, cases).into_iter().map(held));

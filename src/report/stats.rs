@@ -32,6 +32,7 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
         ColumnData::Number(v) => ColumnData::Number(v.iter().chain(v.iter()).collect()),
         ColumnData::Text(v) => ColumnData::Text(v.iter().chain(v).cloned().collect()),
         ColumnData::Index(v) => ColumnData::Index(v.iter().chain(v).copied().collect()),
+        ColumnData::Names(v) => ColumnData::Names(v.pick((0..v.len()).chain(0..v.len()))),
     };
     let mut params: Vec<String> = parameters.iter().filter(|p| *p != SAMPLE).cloned().collect();
     for p in params.iter().chain(["case".to_string()].iter()) {

@@ -1,6 +1,6 @@
 //! `summary.md`: the Table-1 layout for a few cases, extremes for many, and the bounds.
 
-use super::bounds::Violation;
+use super::bounds::{CaseLabels, Violation};
 use super::table::{PeakTable, WINDOW_END, WINDOW_START};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::study::Bound;
@@ -74,7 +74,13 @@ pub fn fmt(v: Option<f64>, digits: usize) -> String {
 
 /// The summary as Markdown: the header, the peaks (every case as a column for a few
 /// cases, the extremes and their cases for many), the bounds, the failed cases.
-pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound], violations: &[Violation]) -> String {
+pub fn summary_markdown(
+    head: &SummaryHeader,
+    table: &PeakTable,
+    bounds: &[Bound],
+    violations: &[Violation],
+    labels: &CaseLabels,
+) -> String {
     let mut s = header(head, table);
     if table.n_rows() <= TABLE_LAYOUT_MAX_CASES {
         s.push_str(&case_columns(table));
@@ -82,7 +88,7 @@ pub fn summary_markdown(head: &SummaryHeader, table: &PeakTable, bounds: &[Bound
         s.push_str(&extremes(table));
     }
     if !bounds.is_empty() {
-        s.push_str(&bounds_section(bounds, violations));
+        s.push_str(&bounds_section(bounds, violations, labels));
     }
     let failed = table.failed_rows();
     if !failed.is_empty() {
@@ -182,12 +188,12 @@ fn extremes(table: &PeakTable) -> String {
 }
 
 /// Each bound, its clause, how many cases break it and the worst of them.
-fn bounds_section(bounds: &[Bound], violations: &[Violation]) -> String {
+fn bounds_section(bounds: &[Bound], violations: &[Violation], labels: &CaseLabels) -> String {
     let mut s = "\n## Bounds\n\n| column | bound | clause | violations | worst |\n|---|---|---|---|---|\n".to_string();
     for (k, b) in bounds.iter().enumerate() {
         let mine: Vec<&Violation> = violations.iter().filter(|v| v.bound == k).collect();
         let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).map_or("-".into(), |v| {
-            let case = v.case.as_deref().map_or(String::new(), |c| format!(" (case {c})"));
+            let case = labels.case(v).map_or(String::new(), |c| format!(" (case {c})"));
             match v.value() {
                 Some(x) => format!("{}{case}", super::number::significant(x, 4)),
                 None => format!("no value{case}"),

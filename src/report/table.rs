@@ -4,13 +4,16 @@
 //! Kept as plain columns here; [`super::parquet`] alone turns it into files.
 
 use crate::response::CaseOutcome;
-use crate::study::{AxisValue, Param, Study, StudyCase};
+use crate::study::{AxisValue, CaseNames, Param, Study, StudyCase};
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
     Index(Vec<u64>),
     Number(Numbers),
     Text(Vec<Option<Text>>),
+    /// The `case` column of a study's own table: each name made when it is read, so that
+    /// a table holds no names ([`ColumnData::slice`] and the files give them as text).
+    Names(CaseNames),
 }
 
 /// A cell of words. Shared, not copied: a column holds few distinct texts (a status, an
@@ -105,6 +108,7 @@ impl ColumnData {
             ColumnData::Index(v) => v.len(),
             ColumnData::Number(v) => v.len(),
             ColumnData::Text(v) => v.len(),
+            ColumnData::Names(v) => v.len(),
         }
     }
 
@@ -112,12 +116,24 @@ impl ColumnData {
         self.len() == 0
     }
 
-    /// Cells `rows`, as a column of their own.
+    /// Cell `r` as words, for a label: a text as it is, a name made, a number printed;
+    /// `None` past the end (an empty text is empty words).
+    pub fn label(&self, r: usize) -> Option<String> {
+        (r < self.len()).then(|| match self {
+            ColumnData::Index(v) => v[r].to_string(),
+            ColumnData::Number(v) => v.get(r).map_or(String::new(), |x| x.to_string()),
+            ColumnData::Text(v) => v[r].as_deref().unwrap_or_default().to_string(),
+            ColumnData::Names(v) => v.get(r).unwrap_or_default(),
+        })
+    }
+
+    /// Cells `rows`, as a column of their own (names made into text).
     pub fn slice(&self, rows: std::ops::Range<usize>) -> Self {
         match self {
             ColumnData::Index(v) => ColumnData::Index(v[rows].to_vec()),
             ColumnData::Number(v) => ColumnData::Number(v.slice(rows).collect()),
             ColumnData::Text(v) => ColumnData::Text(v[rows].to_vec()),
+            ColumnData::Names(v) => ColumnData::Text(rows.map(|r| v.get(r).map(Text::from)).collect()),
         }
     }
 }
@@ -182,19 +198,18 @@ impl PeakTable {
 
     /// The `case` label of row `r`, shared with the table's own cell: a label per row of
     /// a verdict costs 16 bytes, not a copy of the name.
+    /// A study's own table makes the label when asked.
     pub fn case_text(&self, r: usize) -> Text {
-        match self.texts("case") {
-            Some(v) => v.get(r).cloned().flatten().unwrap_or_else(|| "".into()),
+        match self.column("case") {
+            Some(ColumnData::Text(v)) => v.get(r).cloned().flatten().unwrap_or_else(|| "".into()),
+            Some(c) => c.label(r).unwrap_or_default().into(),
             None => r.to_string().into(),
         }
     }
 
     /// The `case` label of each row (for a few rows: [`PeakTable::case_label`] labels one).
     pub fn case_labels(&self) -> Vec<String> {
-        self.texts("case").map_or_else(
-            || (0..self.n_rows()).map(|i| i.to_string()).collect(),
-            |v| v.iter().map(|s| s.as_deref().unwrap_or_default().to_string()).collect(),
-        )
+        (0..self.n_rows()).map(|r| self.case_label(r)).collect()
     }
 
     /// The rows for which `keep(row)` holds, as a table of their own.
@@ -208,6 +223,7 @@ impl PeakTable {
                     ColumnData::Index(v) => ColumnData::Index(rows.iter().map(|&r| v[r]).collect()),
                     ColumnData::Number(v) => ColumnData::Number(rows.iter().map(|&r| v.get(r)).collect()),
                     ColumnData::Text(v) => ColumnData::Text(rows.iter().map(|&r| v[r].clone()).collect()),
+                    ColumnData::Names(v) => ColumnData::Names(v.pick(rows.iter().copied())),
                 };
                 (name.clone(), picked)
             })

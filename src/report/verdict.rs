@@ -3,7 +3,7 @@
 //! closing lines, `--json` on stdout and the `--junit` report are three renderings of it.
 //! Text only; the command prints and writes.
 
-use super::bounds::{Breach, Violation};
+use super::bounds::{Breach, CaseLabels, Violation};
 use super::table::{PeakTable, STATUS_OK, Text};
 use super::warnings::WarningNote;
 use crate::study::Bound;
@@ -126,8 +126,7 @@ pub struct FailedCase {
 #[derive(Debug, Clone, Serialize)]
 pub struct ViolationRecord {
     /// The case's name; none for a table without rows.
-    #[serde(serialize_with = "optional_text")]
-    pub case: Option<Text>,
+    pub case: Option<String>,
     /// Position of the bound in the study's list.
     pub bound: usize,
     #[serde(serialize_with = "text")]
@@ -146,10 +145,6 @@ fn text<S: serde::Serializer>(t: &Text, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(t)
 }
 
-fn violation_records<S: serde::Serializer>(violations: &[Violation], s: S) -> Result<S::Ok, S::Error> {
-    s.collect_seq(violations.iter().map(ViolationRecord::from))
-}
-
 fn optional_text<S: serde::Serializer>(t: &Option<Text>, s: S) -> Result<S::Ok, S::Error> {
     match t {
         Some(t) => s.serialize_some(&**t),
@@ -157,14 +152,45 @@ fn optional_text<S: serde::Serializer>(t: &Option<Text>, s: S) -> Result<S::Ok, 
     }
 }
 
-impl From<&Violation> for ViolationRecord {
-    fn from(v: &Violation) -> Self {
+impl ViolationRecord {
+    /// The record of `v`, its case named by `labels`.
+    fn of(v: &Violation, labels: &CaseLabels) -> Self {
         let (kind, value, limit, why) = match &v.breach {
             Breach::Above { value, limit } => ("above", Some(*value), Some(*limit), None),
             Breach::Below { value, limit } => ("below", Some(*value), Some(*limit), None),
             Breach::Missing { why } => ("missing", None, None, Some(why.clone())),
         };
-        Self { case: v.case.clone(), bound: v.bound, column: v.column.clone(), kind, value, limit, why }
+        Self { case: labels.case(v), bound: v.bound, column: v.column.clone(), kind, value, limit, why }
+    }
+}
+
+/// A verdict's violations, with what names their cases: each given as a
+/// [`ViolationRecord`] made as it is written (at a violation per case of a large study,
+/// the records at once would be hundreds of MB).
+#[derive(Debug, Clone)]
+pub struct Violations {
+    list: Vec<Violation>,
+    labels: CaseLabels,
+}
+
+impl Violations {
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// Each violation's record, in order.
+    pub fn records(&self) -> impl Iterator<Item = ViolationRecord> + '_ {
+        self.list.iter().map(|v| ViolationRecord::of(v, &self.labels))
+    }
+}
+
+impl Serialize for Violations {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.records())
     }
 }
 
@@ -178,10 +204,7 @@ pub struct Verdict {
     /// Rows of the table (cases).
     pub cases: usize,
     pub bounds: Vec<BoundResult>,
-    /// Given as [`ViolationRecord`]s, each made as it is written: at a violation per
-    /// case of a large study, two copies would be tens of MB.
-    #[serde(serialize_with = "violation_records")]
-    pub violations: Vec<Violation>,
+    pub violations: Violations,
     pub failed_cases: Vec<FailedCase>,
     pub warnings: Vec<WarningNote>,
     pub deny_warnings: bool,
@@ -204,6 +227,7 @@ pub struct VerdictInputs<'a> {
 impl Verdict {
     pub fn new(inputs: VerdictInputs) -> Self {
         let VerdictInputs { study, table, stats, bounds, violations, warnings, deny_warnings } = inputs;
+        let labels = CaseLabels::of(table, stats);
         let messages = table.texts("message").unwrap_or(&[]);
         let failed_cases: Vec<FailedCase> = table
             .failed_rows()
@@ -218,7 +242,7 @@ impl Verdict {
             .enumerate()
             .map(|(k, b)| {
                 let on = if b.statistic.is_some() { stats } else { Some(table) };
-                bound_result(k, b, on, &violations)
+                bound_result(k, b, on, &violations, &labels)
             })
             .collect();
         let outcome = if !failed_cases.is_empty() {
@@ -237,7 +261,7 @@ impl Verdict {
             study: study.to_string(),
             cases: table.n_rows(),
             bounds,
-            violations,
+            violations: Violations { list: violations, labels },
             failed_cases,
             warnings: warnings.to_vec(),
             deny_warnings,
@@ -323,7 +347,7 @@ impl Verdict {
                 w.write_all(test_case(&class, &name, Some(("skipped", "no row to check", ""))).as_bytes())?;
             }
         }
-        for v in self.violations.iter().map(ViolationRecord::from) {
+        for v in self.violations.records() {
             let b = &self.bounds[v.bound];
             let case = v.case.as_deref().unwrap_or("(no rows)");
             let name = format!("{} / case {case}", b.test_name());
@@ -398,7 +422,13 @@ fn no_verdict_json(outcome: &str, message: &str, exit_code: u8) -> String {
 
 /// One bound's result over the rows of `table` (`None`: a bound on a statistic of a
 /// study without samples, which has no row to check).
-fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: &[Violation]) -> BoundResult {
+fn bound_result(
+    index: usize,
+    b: &Bound,
+    table: Option<&PeakTable>,
+    violations: &[Violation],
+    labels: &CaseLabels,
+) -> BoundResult {
     let mine: Vec<&Violation> = violations.iter().filter(|v| v.bound == index).collect();
     let column = match &b.statistic {
         Some(s) => format!("{}_{s}", b.column),
@@ -426,7 +456,7 @@ fn bound_result(index: usize, b: &Bound, table: Option<&PeakTable>, violations: 
         _ => None,
     });
     let (worst_case, worst_value) = match worst {
-        Some(v) => (Some(v.case.as_deref().unwrap_or("(no rows)").to_string()), v.value()),
+        Some(v) => (Some(labels.case(v).unwrap_or_else(|| "(no rows)".into())), v.value()),
         None => match (closest, table) {
             (Some((row, v, _)), Some(t)) => (Some(t.case_label(row)), Some(v)),
             _ => (None, None),

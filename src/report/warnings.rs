@@ -53,7 +53,7 @@ pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<W
                         every_case: shared.contains(&text),
                         text,
                         cases: 1,
-                        first_case: c.name.to_string(),
+                        first_case: c.name(),
                     })
                 }
             }

@@ -70,7 +70,7 @@ pub fn write_results(
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
     let contact_loss_cases: Vec<super::table::Text> =
-        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name.clone()).collect();
+        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name().into()).collect();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(&contact_loss_cases));
     let head = summary::SummaryHeader {
@@ -82,7 +82,8 @@ pub fn write_results(
         initial_state: &initial_state,
         shard: facts.shard,
     };
-    let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations);
+    let labels = super::bounds::CaseLabels::of(&table, stats.as_ref());
+    let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations, &labels);
     let paper_rows: Vec<(usize, [f64; 7])> =
         cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1().map(|v| (row, v))).collect();
     summary_text.push_str(&summary::paper_section(&table, &paper_rows));

@@ -243,7 +243,7 @@ pub fn run_batches_into(
                 {
                     let mut first = journal_error.lock().unwrap_or_else(|p| p.into_inner());
                     first.get_or_insert_with(|| {
-                        format!("cannot record case {} in {}: {e}", cases[i].name, j.path().display())
+                        format!("cannot record case {} in {}: {e}", cases[i].name(), j.path().display())
                     });
                 }
                 finished(i, outcome);

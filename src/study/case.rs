@@ -24,8 +24,6 @@ use std::sync::Arc;
 pub struct StudyCase {
     /// Position in the expansion order.
     pub index: usize,
-    /// The explicit case's name, or the index.
-    pub name: std::sync::Arc<str>,
     /// What the tables, charts and summary read of the case's model: shared by the cases
     /// that have the same ([`SharedFacts`]).
     pub facts: Arc<CaseFacts>,
@@ -41,10 +39,83 @@ pub struct StudyCase {
 #[derive(Debug, Clone)]
 struct Recipe {
     grid: Arc<Grid>,
+    point: GridPoint,
+}
+
+/// A case's place in its study's grid, and what its name is made of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct GridPoint {
     /// The explicit case (or the one nameless entry) and the case's position in the
     /// grid of its axes.
-    entry: usize,
-    flat: usize,
+    entry: u32,
+    flat: u32,
+    /// The case's index, after its name when another case's name is the same.
+    suffix: Option<u32>,
+}
+
+impl GridPoint {
+    fn name(&self, grid: &Grid) -> String {
+        let name = grid.case_name(self.entry as usize, self.flat as usize);
+        match self.suffix {
+            Some(index) => format!("{name} #{index}"),
+            None => name,
+        }
+    }
+}
+
+/// The names of a list of cases of one study, each made when it is read: a table's
+/// `case` column costs 12 bytes a row, whatever the names' length (at the 100,000-case
+/// limit, names made of many axes were tens of MB).
+#[derive(Clone)]
+pub struct CaseNames {
+    grid: Option<Arc<Grid>>,
+    points: Vec<GridPoint>,
+}
+
+impl CaseNames {
+    /// The names of `cases` (of one study), in their order.
+    pub fn of(cases: &[StudyCase]) -> Self {
+        Self {
+            grid: cases.first().map(|c| Arc::clone(&c.recipe.grid)),
+            points: cases.iter().map(|c| c.recipe.point).collect(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// The name of case `r` of the list; `None` past its end.
+    pub fn get(&self, r: usize) -> Option<String> {
+        Some(self.points.get(r)?.name(self.grid.as_deref()?))
+    }
+
+    /// The names of `rows`, as a list of their own.
+    pub fn pick(&self, rows: impl IntoIterator<Item = usize>) -> Self {
+        Self { grid: self.grid.clone(), points: rows.into_iter().map(|r| self.points[r]).collect() }
+    }
+
+    /// Every name, in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = String> + '_ {
+        (0..self.len()).map(|r| self.get(r).unwrap_or_default())
+    }
+}
+
+impl std::fmt::Debug for CaseNames {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter().take(20)).finish()
+    }
+}
+
+impl PartialEq for CaseNames {
+    /// Name by name.
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && self.iter().eq(other.iter())
+    }
 }
 
 /// What the report reads of a case's model, kept for every case of a study.
@@ -141,16 +212,16 @@ impl SharedFacts {
 impl StudyCase {
     pub(super) fn new(
         index: usize,
-        name: String,
         valid: &ValidCase,
         facts: &mut SharedFacts,
         grid: &Arc<Grid>,
         at: (usize, usize),
     ) -> Self {
-        let recipe = Recipe { grid: Arc::clone(grid), entry: at.0, flat: at.1 };
+        // A study has at most `MAX_CASES` cases, so a grid point and an index fit in u32.
+        let point = GridPoint { entry: at.0 as u32, flat: at.1 as u32, suffix: None };
+        let recipe = Recipe { grid: Arc::clone(grid), point };
         Self {
             index,
-            name: name.into(),
             facts: facts.share(CaseFacts::of(valid)),
             fingerprint: model_fingerprint(valid),
             batch_key: BatchKey::of(valid.case()).map(|k| k.digest()),
@@ -158,9 +229,22 @@ impl StudyCase {
         }
     }
 
+    /// The case's name: the explicit case's, then each axis's value (`dip_and_void
+    /// speed_ms=37`), its index after it when another case's is the same. Made when
+    /// asked for (a few microseconds), so that a study holds no names.
+    pub fn name(&self) -> String {
+        self.recipe.point.name(&self.recipe.grid)
+    }
+
+    /// Adds the case's index to its name, which another case has too.
+    pub(super) fn tell_apart(&mut self) {
+        self.recipe.point.suffix = Some(self.index as u32);
+    }
+
     /// The case's value of study column `k` (`None` where the case does not set it).
     pub fn value(&self, k: usize) -> Option<AxisValue> {
-        self.recipe.grid.value(self.recipe.entry, self.recipe.flat, k)
+        let GridPoint { entry, flat, .. } = self.recipe.point;
+        self.recipe.grid.value(entry as usize, flat as usize, k)
     }
 
     /// One value per study column (`None` where this case does not set it).
@@ -172,9 +256,9 @@ impl StudyCase {
     /// values as the study's expansion built it. It cannot fail where the expansion
     /// passed; the error says so if it ever does.
     pub fn model(&self) -> Result<ValidCase, String> {
-        let Recipe { grid, entry, flat } = &self.recipe;
-        grid.build(*entry, *flat).map_err(|(message, _)| {
-            format!("internal error: case {} no longer builds as the study was checked: {message}", self.name)
+        let GridPoint { entry, flat, .. } = self.recipe.point;
+        self.recipe.grid.build(entry as usize, flat as usize).map_err(|(message, _)| {
+            format!("internal error: case {} no longer builds as the study was checked: {message}", self.name())
         })
     }
 }

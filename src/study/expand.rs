@@ -294,6 +294,13 @@ impl Grid {
         grid_point(&self.entries[entry].1, &self.axes, flat)
     }
 
+    /// The name of case `flat` of explicit case `entry` ([`grid_case_name`]), before any
+    /// index is added to tell it from another case's.
+    pub(super) fn case_name(&self, entry: usize, flat: usize) -> String {
+        let (entry_name, sets) = &self.entries[entry];
+        grid_case_name(entry_name, &self.assignments(entry, flat)[sets.len()..])
+    }
+
     /// The value of study column `column` in case `flat` of explicit case `entry`
     /// (`None` where the case does not set it).
     pub(super) fn value(&self, entry: usize, flat: usize, column: usize) -> Option<AxisValue> {
@@ -338,6 +345,8 @@ fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut 
     let mut cases = Vec::with_capacity(n_cases);
     let mut refused = Refusals::default();
     let mut facts = super::case::SharedFacts::default();
+    // Each kept case's name as a hash: the names themselves are made again when read.
+    let mut name_hashes = Vec::with_capacity(n_cases);
     let per_entry = grid.per_entry();
     for (e, (entry_name, sets)) in grid.entries.iter().enumerate() {
         for flat in 0..per_entry {
@@ -345,7 +354,10 @@ fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut 
             let assignments = grid.assignments(e, flat);
             let name = grid_case_name(entry_name, &assignments[sets.len()..]);
             match grid.build_from(&assignments) {
-                Ok(valid) => cases.push(StudyCase::new(index, name, &valid, &mut facts, grid, (e, flat))),
+                Ok(valid) => {
+                    name_hashes.push(super::fingerprint::fnv1a(name.as_bytes()));
+                    cases.push(StudyCase::new(index, &valid, &mut facts, grid, (e, flat)));
+                }
                 Err(error) => {
                     // An apply error names its study keys; a model error its parameters.
                     let (message, keys) = match error {
@@ -362,7 +374,7 @@ fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut 
         }
     }
     report_refusals(refused, cases.len(), file, report);
-    make_names_unique(&mut cases);
+    make_names_unique(&mut cases, &name_hashes);
     cases
 }
 
@@ -395,14 +407,22 @@ fn grid_case_name(entry_name: &str, axis_values: &[Assignment]) -> String {
 /// Names made from values can meet (a value written two ways, a character replaced):
 /// then the cases whose name another case has too get their index after it,
 /// `dip speed_ms=20 #12`; the others, and every explicit `[[case]]` name, are kept.
-fn make_names_unique(cases: &mut [StudyCase]) {
-    let mut count: HashMap<std::sync::Arc<str>, usize> = HashMap::new();
-    for c in cases.iter() {
-        *count.entry(c.name.clone()).or_default() += 1;
+///
+/// Found without holding every name: the cases whose names' hashes (`name_hashes`, one
+/// per case) meet are the only ones whose names can, and only their names are compared.
+fn make_names_unique(cases: &mut [StudyCase], name_hashes: &[u64]) {
+    let mut hashes: HashMap<u64, u32> = HashMap::with_capacity(name_hashes.len());
+    for h in name_hashes {
+        *hashes.entry(*h).or_default() += 1;
     }
-    for c in cases.iter_mut() {
-        if count[&c.name] > 1 {
-            c.name = format!("{} #{}", c.name, c.index).into();
+    let mut count: HashMap<String, usize> = HashMap::new();
+    let candidates: Vec<usize> = (0..cases.len()).filter(|&i| hashes[&name_hashes[i]] > 1).collect();
+    for &i in &candidates {
+        *count.entry(cases[i].name()).or_default() += 1;
+    }
+    for &i in &candidates {
+        if count[&cases[i].name()] > 1 {
+            cases[i].tell_apart();
         }
     }
 }

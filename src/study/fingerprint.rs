@@ -33,7 +33,7 @@ pub fn study_fingerprint(study: &Study) -> String {
     let mut hash = fnv1a(format!("columns {:?}\n", study.columns).as_bytes());
     for c in &study.cases {
         let values: Vec<String> = c.values().iter().map(|v| v.as_ref().map_or("-".into(), |v| v.to_string())).collect();
-        hash = fnv1a_more(hash, format!("{} {} {:?} {}\n", c.index, c.name, values, case_fingerprint(c)).as_bytes());
+        hash = fnv1a_more(hash, format!("{} {} {:?} {}\n", c.index, c.name(), values, case_fingerprint(c)).as_bytes());
     }
     format!("{hash:016x}")
 }

@@ -16,7 +16,7 @@ mod report;
 pub mod source;
 mod values;
 
-pub use case::{CaseFacts, StudyCase, model_fingerprint};
+pub use case::{CaseFacts, CaseNames, StudyCase, model_fingerprint};
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};
@@ -172,7 +172,7 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
     for (i, b) in file.bounds.iter().enumerate() {
         let Some(col) = crate::response::columns::peak_column(&b.column) else { continue };
         let mut why = None;
-        let missing: Vec<&str> = cases
+        let missing: Vec<String> = cases
             .iter()
             .filter(|c| match c.facts.meets(col.needs) {
                 Ok(()) => false,
@@ -181,10 +181,10 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
                     true
                 }
             })
-            .map(|c| &*c.name)
+            .map(|c| c.name())
             .collect();
         if let Some(why) = why {
-            let shown: Vec<&str> = missing.iter().take(5).copied().collect();
+            let shown: Vec<&str> = missing.iter().take(5).map(String::as_str).collect();
             let more = if missing.len() > 5 { format!(" and {} more", missing.len() - 5) } else { String::new() };
             report.value(
                 &[Step::Key("bound"), Step::Index(i), Step::Key("column")],

@@ -14,7 +14,7 @@ fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> 
     match table.column(column) {
         Some(ColumnData::Number(v)) => Ok(v.iter().collect()),
         Some(ColumnData::Index(v)) => Ok(v.iter().map(|&i| Some(i as f64)).collect()),
-        Some(ColumnData::Text(_)) => Err(format!("column `{column}` holds words, not numbers")),
+        Some(ColumnData::Text(_) | ColumnData::Names(_)) => Err(format!("column `{column}` holds words, not numbers")),
         None => Err(format!(
             "no column `{column}`; the table has: {}",
             table.columns.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
@@ -31,6 +31,7 @@ fn labels(table: &PeakTable, column: &str) -> Result<Vec<Label>, String> {
         Some(ColumnData::Text(v)) => Box::new(v.iter().map(|s| s.as_deref().unwrap_or("-").to_string())),
         Some(ColumnData::Number(v)) => Box::new(v.iter().map(|x| x.map_or("-".into(), |x| format!("{x}")))),
         Some(ColumnData::Index(v)) => Box::new(v.iter().map(|x| x.to_string())),
+        Some(ColumnData::Names(v)) => Box::new(v.iter()),
         None => return Err(format!("no column `{column}` to group by")),
     };
     let mut shared: HashSet<Label> = HashSet::new();
