@@ -21,7 +21,7 @@ pub enum Breach {
 
 /// One case (or the whole table) outside one bound. It names its case by row, and its
 /// texts are shared with the bound's other violations: a study whose every case breaks
-/// its bounds holds 72 bytes a violation, not a name and the texts each time
+/// its bounds holds 88 bytes a violation, not a name and the texts each time
 /// (`docs/benchmarks.md`, "Memory whatever the study"). [`CaseLabels`] gives the name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Violation {
@@ -248,5 +248,7 @@ mod tests {
         let (a, b) = (why(&v[8]).unwrap(), why(&v[9]).unwrap());
         assert!(std::sync::Arc::ptr_eq(&a, &b), "one text for one reason");
         assert!(a.contains("empty"), "{a}");
+        // A violation is its row and shared texts, whatever the names' length.
+        assert_eq!(std::mem::size_of::<Violation>(), 88);
     }
 }
