@@ -33,7 +33,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
     // Tension under rigid contact, as the rows say it (a run warns of it the same way).
     let status = table.texts("status").unwrap_or(&[]);
-    let lost: Vec<crate::report::table::Text> = table
+    let lost: Vec<usize> = table
         .texts("message")
         .unwrap_or(&[])
         .iter()
@@ -42,9 +42,10 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
             status.get(*i).is_some_and(|s| s.as_deref() == Some(STATUS_OK))
                 && m.as_deref().is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
         })
-        .map(|(i, _)| table.case_text(i))
+        .map(|(i, _)| i)
         .collect();
-    warnings.extend(crate::report::warnings::contact_loss_warning(&lost));
+    let first_lost = lost.first().map(|&r| table.case_label(r));
+    warnings.extend(crate::report::warnings::contact_loss_warning(lost.len(), first_lost));
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {}", w.line());

@@ -196,9 +196,8 @@ impl PeakTable {
         self.case_text(r).to_string()
     }
 
-    /// The `case` label of row `r`, shared with the table's own cell: a label per row of
-    /// a verdict costs 16 bytes, not a copy of the name.
-    /// A study's own table makes the label when asked.
+    /// The `case` label of row `r`: a text column's own cell, shared; a study's own
+    /// table makes the name when asked.
     pub fn case_text(&self, r: usize) -> Text {
         match self.column("case") {
             Some(ColumnData::Text(v)) => v.get(r).cloned().flatten().unwrap_or_else(|| "".into()),

@@ -296,23 +296,10 @@ impl Verdict {
         format!("verdict: {} (exit {}): {}: {}", self.outcome.word(), self.exit_code, self.study, parts.join(", "))
     }
 
-    /// The document `--json` prints.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap_or_default()
-    }
-
     /// The document `--json` prints, written to `w` as it is made: with a violation per
     /// case of a large study it is hundreds of MB, which are never held at once.
     pub fn write_json(&self, w: &mut impl Write) -> std::io::Result<()> {
         serde_json::to_writer_pretty(&mut *w, self).map_err(std::io::Error::other)
-    }
-
-    /// The JUnit XML report ([`Verdict::write_junit`]) as a string.
-    pub fn to_junit(&self, time_s: f64) -> String {
-        let mut bytes = vec![];
-        // Writing into memory does not fail.
-        let _ = self.write_junit(time_s, &mut bytes);
-        String::from_utf8(bytes).unwrap_or_default()
     }
 
     /// The JUnit XML report, written to `w` a test case at a time: one test suite for the

@@ -76,17 +76,18 @@ pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
     shared
 }
 
-/// The warning for the cases (by name) in which a wheel went into tension under rigid
-/// contact; `None` when there are none. Each such row's `message` says when and where.
-pub fn contact_loss_warning(case_names: &[super::table::Text]) -> Option<WarningNote> {
+/// The warning for the `cases` in which a wheel went into tension under rigid contact,
+/// the first of them by name; `None` when there are none. Each such row's `message` says
+/// when and where.
+pub fn contact_loss_warning(cases: usize, first_case: Option<String>) -> Option<WarningNote> {
     Some(WarningNote {
         kind: "contact_loss".into(),
         text: "a wheel lost contact (contact force below zero): rigid contact does not hold past that instant, so \
                the case's later peaks are outside the model's validity (column contact_loss_s; bound it with max = 0 \
                to fail such cases)"
             .into(),
-        cases: case_names.len(),
-        first_case: case_names.first()?.to_string(),
+        cases,
+        first_case: first_case?,
         every_case: false,
     })
 }

@@ -40,8 +40,8 @@ pub struct Written {
     pub violations: Vec<Violation>,
     /// Rows of cases that failed.
     pub failed: Vec<usize>,
-    /// Names of the cases in which a wheel lost contact (shared with the study's cases).
-    pub contact_loss_cases: Vec<crate::report::table::Text>,
+    /// How many cases a wheel lost contact in.
+    pub contact_loss_cases: usize,
     /// Each kind of warning once (the cases' own, then contact loss), as the summary gives them.
     pub warnings: Vec<WarningNote>,
 }
@@ -69,10 +69,13 @@ pub fn write_results(
     violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
-    let contact_loss_cases: Vec<super::table::Text> =
-        cases.iter().filter(|c| lost.contains(&c.index)).map(|c| c.name().into()).collect();
+    // Counted, and the first named: at a case limit where every case loses contact, the
+    // names would be tens of MB.
+    let mut lost_cases = cases.iter().filter(|c| lost.contains(&c.index));
+    let first_lost = lost_cases.next().map(|c| c.name());
+    let contact_loss_cases = usize::from(first_lost.is_some()) + lost_cases.count();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
-    warnings.extend(contact_loss_warning(&contact_loss_cases));
+    warnings.extend(contact_loss_warning(contact_loss_cases, first_lost));
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
@@ -120,7 +123,7 @@ pub fn write_results(
         bridge_n3_hz: frequencies.map(|f| f.n3_hz),
         case_indices: facts.merged_from.is_none().then(|| cases.iter().map(|c| c.index).collect()),
         cases: cases.len(),
-        contact_loss_cases: contact_loss_cases.len(),
+        contact_loss_cases,
         failed: failed.len(),
         initial_state: "each case's run.initial_state (static_equilibrium unless set)".into(),
         merged_from: facts.merged_from.clone(),

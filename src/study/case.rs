@@ -64,7 +64,7 @@ impl GridPoint {
 }
 
 /// The names of a list of cases of one study, each made when it is read: a table's
-/// `case` column costs 12 bytes a row, whatever the names' length (at the 100,000-case
+/// `case` column costs 16 bytes a row, whatever the names' length (at the 100,000-case
 /// limit, names made of many axes were tens of MB).
 #[derive(Clone)]
 pub struct CaseNames {
@@ -110,6 +110,8 @@ impl std::fmt::Debug for CaseNames {
         f.debug_list().entries(self.iter().take(20)).finish()
     }
 }
+
+const _: () = assert!(std::mem::size_of::<GridPoint>() == 16);
 
 impl PartialEq for CaseNames {
     /// Name by name.
