@@ -136,14 +136,13 @@ fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
     let others: Vec<&str> = file.columns.iter().map(|(n, _)| n.as_str()).filter(|n| !spilled.contains(n)).collect();
     assert_eq!(names, others);
     for (name, data) in report.columns.iter().filter(|(name, _)| name != "message") {
-        // The `case` column holds no names: they are made when read, as the file's text.
-        let cells = match data {
-            ColumnData::Names(_) => data.slice(0..n),
-            _ => data.clone(),
-        };
-        assert!(Some(&cells) == file.column(name), "{name}: the report's column differs from the file's");
+        // The `case` and parameter columns hold no names or values: they are made when
+        // read, as the file's text and numbers.
+        let cells = data.materialized();
+        assert!(Some(&*cells) == file.column(name), "{name}: the report's column differs from the file's");
     }
     assert!(matches!(report.column("case"), Some(ColumnData::Names(_))), "the report's table holds no names");
+    assert!(matches!(report.column("speed_ms"), Some(ColumnData::Values { words: false, .. })));
     // Of the messages, the report keeps the failed rows' (the files have every one).
     let messages = report.texts("message").unwrap();
     assert_eq!(messages.len(), n);

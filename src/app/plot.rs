@@ -52,6 +52,9 @@ pub(super) fn plot_command(table_path: &Path, args: PlotArgs) -> Result<ExitCode
                     crate::report::table::ColumnData::Number(v) => v.iter().map(|s| format!("{s:?}")).collect(),
                     crate::report::table::ColumnData::Index(v) => v.iter().map(|s| s.to_string()).collect(),
                     crate::report::table::ColumnData::Names(v) => v.iter().collect(),
+                    crate::report::table::ColumnData::Values { values, .. } => {
+                        values.iter().map(|v| format!("{v:?}")).collect()
+                    }
                 }
             };
             let mut values = table.column(p).map(texts).unwrap_or_default();

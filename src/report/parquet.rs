@@ -14,19 +14,18 @@ pub const ROWS_PER_WRITE: usize = 4_096;
 
 /// The table as a polars frame.
 pub fn to_frame(table: &PeakTable) -> PolarsResult<DataFrame> {
-    let columns: Vec<Column> = table
-        .columns
-        .iter()
-        .map(|(name, data)| match data {
-            ColumnData::Index(v) => Column::new(name.as_str().into(), v.as_slice()),
-            ColumnData::Number(v) => Column::new(name.as_str().into(), v.iter().collect::<Vec<_>>()),
-            ColumnData::Text(v) => {
-                Column::new(name.as_str().into(), v.iter().map(Option::as_deref).collect::<Vec<_>>())
-            }
-            ColumnData::Names(v) => Column::new(name.as_str().into(), v.iter().map(Some).collect::<Vec<_>>()),
-        })
-        .collect();
+    let columns: Vec<Column> = table.columns.iter().map(|(name, data)| to_column(name, data)).collect();
     DataFrame::new_infer_height(columns)
+}
+
+/// One column of the table as a polars column (names and parameter values made).
+fn to_column(name: &str, data: &ColumnData) -> Column {
+    match data {
+        ColumnData::Index(v) => Column::new(name.into(), v.as_slice()),
+        ColumnData::Number(v) => Column::new(name.into(), v.iter().collect::<Vec<_>>()),
+        ColumnData::Text(v) => Column::new(name.into(), v.iter().map(Option::as_deref).collect::<Vec<_>>()),
+        ColumnData::Names(_) | ColumnData::Values { .. } => to_column(name, &data.materialized()),
+    }
 }
 
 /// A frame read back (from Parquet or CSV) as a table.

@@ -379,12 +379,14 @@ impl TableRows {
             Held(ColumnData),
             Spilled(Spilled),
         }
+        // The cases' grid points, from which the case and parameter columns are made.
+        let grid = crate::study::CaseGrid::of(cases);
         let mut columns: Vec<(String, Column)> = vec![
             ("case_index".into(), Column::Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
-            ("case".into(), Column::Held(ColumnData::Names(crate::study::CaseNames::of(cases)))),
+            ("case".into(), Column::Held(ColumnData::Names(crate::study::CaseNames::of(&grid)))),
         ];
         let held = |(name, data): (String, ColumnData)| (name, Column::Held(data));
-        columns.extend(super::table::parameter_columns(study, cases).into_iter().map(held));
+        columns.extend(super::table::parameter_columns(study, cases, &grid).into_iter().map(held));
         columns.extend(super::table::frequency_columns(cases).into_iter().map(held));
         let mut peaks = self.peaks.into_iter();
         for col in PEAK_COLUMNS {

@@ -33,6 +33,9 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
         ColumnData::Text(v) => ColumnData::Text(v.iter().chain(v).cloned().collect()),
         ColumnData::Index(v) => ColumnData::Index(v.iter().chain(v).copied().collect()),
         ColumnData::Names(v) => ColumnData::Names(v.pick((0..v.len()).chain(0..v.len()))),
+        ColumnData::Values { values, words } => {
+            ColumnData::Values { values: values.pick((0..values.len()).chain(0..values.len())), words: *words }
+        }
     };
     let mut params: Vec<String> = parameters.iter().filter(|p| *p != SAMPLE).cloned().collect();
     for p in params.iter().chain(["case".to_string()].iter()) {
@@ -182,17 +185,10 @@ pub fn upper_bound_rank(n: usize, p: f64, confidence: f64) -> Option<usize> {
 /// every other parameter column (`parameters`, in the study's order); `None` without a
 /// `sample` column.
 pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<PeakTable> {
-    table.numbers(SAMPLE)?;
+    table.column(SAMPLE).filter(|c| matches!(c, ColumnData::Number(_) | ColumnData::Values { words: false, .. }))?;
     let others: Vec<&String> = parameters.iter().filter(|p| *p != SAMPLE).collect();
     let key = |r: usize| -> Vec<String> {
-        others
-            .iter()
-            .map(|p| match table.column(p) {
-                Some(ColumnData::Number(v)) => v.get(r).map_or(String::new(), |x| format!("{x}")),
-                Some(ColumnData::Text(v)) => v[r].as_deref().unwrap_or_default().to_string(),
-                _ => String::new(),
-            })
-            .collect()
+        others.iter().map(|p| table.column(p).and_then(|c| c.label(r)).unwrap_or_default()).collect()
     };
     let ok = table.texts("status").unwrap_or(&[]);
     let mut groups: Vec<(Vec<String>, Vec<usize>)> = vec![];
@@ -218,7 +214,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
         .collect();
     let mut columns: Vec<(String, ColumnData)> = vec![("case".into(), ColumnData::Text(labels))];
     for p in &others {
-        let data = match table.column(p) {
+        let data = match table.column(p).map(ColumnData::materialized).as_deref() {
             Some(ColumnData::Number(v)) => ColumnData::Number(groups.iter().map(|(_, rows)| v.get(rows[0])).collect()),
             Some(ColumnData::Text(v)) => ColumnData::Text(groups.iter().map(|(_, rows)| v[rows[0]].clone()).collect()),
             _ => continue,

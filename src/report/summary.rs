@@ -228,6 +228,11 @@ fn describe(table: &PeakTable, i: usize) -> String {
         let v = match table.column(name) {
             Some(super::table::ColumnData::Number(v)) => v.get(i).map(|x| format!("{x}")),
             Some(super::table::ColumnData::Text(v)) => v[i].as_deref().map(str::to_string),
+            Some(super::table::ColumnData::Values { values, words }) => match values.get(i) {
+                Some(crate::study::AxisValue::Number(x)) if !words => Some(format!("{x}")),
+                Some(v) if *words => Some(v.to_string()),
+                _ => None,
+            },
             _ => None,
         };
         if let Some(v) = v {

@@ -4,7 +4,8 @@
 //! Kept as plain columns here; [`super::parquet`] alone turns it into files.
 
 use crate::response::CaseOutcome;
-use crate::study::{AxisValue, CaseNames, Param, Study, StudyCase};
+use crate::study::{AxisValue, CaseGrid, CaseNames, CaseValues, Param, Study, StudyCase};
+use std::borrow::Cow;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum ColumnData {
@@ -14,6 +15,12 @@ pub enum ColumnData {
     /// The `case` column of a study's own table: each name made when it is read, so that
     /// a table holds no names ([`ColumnData::slice`] and the files give them as text).
     Names(CaseNames),
+    /// A parameter column of a study's own table: each case's value made when it is
+    /// read, as words or as numbers ([`ColumnData::materialized`]).
+    Values {
+        values: CaseValues,
+        words: bool,
+    },
 }
 
 /// A cell of words. Shared, not copied: a column holds few distinct texts (a status, an
@@ -109,6 +116,21 @@ impl ColumnData {
             ColumnData::Number(v) => v.len(),
             ColumnData::Text(v) => v.len(),
             ColumnData::Names(v) => v.len(),
+            ColumnData::Values { values, .. } => values.len(),
+        }
+    }
+
+    /// Whether the cells are words (text, names, a parameter of words).
+    pub fn is_words(&self) -> bool {
+        matches!(self, ColumnData::Text(_) | ColumnData::Names(_) | ColumnData::Values { words: true, .. })
+    }
+
+    /// The column with every cell made: names and parameter values as the text or
+    /// numbers the files hold, the other columns as they are.
+    pub fn materialized(&self) -> Cow<'_, ColumnData> {
+        match self {
+            ColumnData::Names(_) | ColumnData::Values { .. } => Cow::Owned(self.slice(0..self.len())),
+            _ => Cow::Borrowed(self),
         }
     }
 
@@ -124,6 +146,11 @@ impl ColumnData {
             ColumnData::Number(v) => v.get(r).map_or(String::new(), |x| x.to_string()),
             ColumnData::Text(v) => v[r].as_deref().unwrap_or_default().to_string(),
             ColumnData::Names(v) => v.get(r).unwrap_or_default(),
+            ColumnData::Values { values, words: true } => values.get(r).map_or(String::new(), |v| v.to_string()),
+            ColumnData::Values { values, words: false } => match values.get(r) {
+                Some(AxisValue::Number(x)) => x.to_string(),
+                _ => String::new(),
+            },
         })
     }
 
@@ -134,6 +161,17 @@ impl ColumnData {
             ColumnData::Number(v) => ColumnData::Number(v.slice(rows).collect()),
             ColumnData::Text(v) => ColumnData::Text(v[rows].to_vec()),
             ColumnData::Names(v) => ColumnData::Text(rows.map(|r| v.get(r).map(Text::from)).collect()),
+            ColumnData::Values { values, words: true } => {
+                let mut interned = Interner::default();
+                ColumnData::Text(rows.map(|r| values.get(r).map(|v| interned.text(&v.to_string()))).collect())
+            }
+            ColumnData::Values { values, words: false } => ColumnData::Number(
+                rows.map(|r| match values.get(r) {
+                    Some(AxisValue::Number(x)) => Some(x),
+                    _ => None,
+                })
+                .collect(),
+            ),
         }
     }
 }
@@ -213,16 +251,30 @@ impl PeakTable {
 
     /// The rows for which `keep(row)` holds, as a table of their own.
     pub fn rows_where(&self, keep: impl Fn(usize) -> bool) -> Self {
+        self.part(|_| true, keep)
+    }
+
+    /// The columns `names` (those of them the table has, in its order) of the rows for
+    /// which `keep(row)` holds: a chart's few columns, not a copy of the whole table.
+    pub fn columns_of_rows_where(&self, names: &[&str], keep: impl Fn(usize) -> bool) -> Self {
+        self.part(|name| names.contains(&name), keep)
+    }
+
+    fn part(&self, column: impl Fn(&str) -> bool, keep: impl Fn(usize) -> bool) -> Self {
         let rows: Vec<usize> = (0..self.n_rows()).filter(|&r| keep(r)).collect();
         let columns = self
             .columns
             .iter()
+            .filter(|(name, _)| column(name))
             .map(|(name, data)| {
                 let picked = match data {
                     ColumnData::Index(v) => ColumnData::Index(rows.iter().map(|&r| v[r]).collect()),
                     ColumnData::Number(v) => ColumnData::Number(rows.iter().map(|&r| v.get(r)).collect()),
                     ColumnData::Text(v) => ColumnData::Text(rows.iter().map(|&r| v[r].clone()).collect()),
                     ColumnData::Names(v) => ColumnData::Names(v.pick(rows.iter().copied())),
+                    ColumnData::Values { values, words } => {
+                        ColumnData::Values { values: values.pick(rows.iter().copied()), words: *words }
+                    }
                 };
                 (name.clone(), picked)
             })
@@ -239,30 +291,18 @@ impl PeakTable {
 }
 
 /// One column per study parameter: words as text, numbers as numbers, empty where a case
-/// does not set it.
-pub(super) fn parameter_columns(study: &Study, cases: &[StudyCase]) -> Vec<(String, ColumnData)> {
+/// does not set it; each value made from the case's grid point (`grid`, the points of
+/// `cases`) when it is read.
+pub(super) fn parameter_columns(study: &Study, cases: &[StudyCase], grid: &CaseGrid) -> Vec<(String, ColumnData)> {
     study
         .columns
         .iter()
         .enumerate()
         .map(|(k, name)| {
-            let values = cases.iter().map(|c| c.value(k));
             // Words for a named parameter of words, or a model path given words.
-            let words = cases.iter().any(|c| matches!(c.value(k), Some(AxisValue::Text(_))));
-            let data = if Param::parse(name).is_text() || words {
-                let mut interned = Interner::default();
-                ColumnData::Text(values.map(|v| v.map(|v| interned.text(&v.to_string()))).collect())
-            } else {
-                ColumnData::Number(
-                    values
-                        .map(|v| match v {
-                            Some(AxisValue::Number(x)) => Some(x),
-                            _ => None,
-                        })
-                        .collect(),
-                )
-            };
-            (name.clone(), data)
+            let words =
+                Param::parse(name).is_text() || cases.iter().any(|c| matches!(c.value(k), Some(AxisValue::Text(_))));
+            (name.clone(), ColumnData::Values { values: CaseValues::of(grid, k), words })
         })
         .collect()
 }

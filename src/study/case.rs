@@ -63,17 +63,18 @@ impl GridPoint {
     }
 }
 
-/// The names of a list of cases of one study, each made when it is read: a table's
-/// `case` column costs 16 bytes a row, whatever the names' length (at the 100,000-case
-/// limit, names made of many axes were tens of MB).
+/// A list of cases of one study by their grid points: what a table's `case` and
+/// parameter columns are made from when they are read (16 bytes a row, shared by all of
+/// them), instead of a name and a value per column each (at the 100,000-case limit,
+/// names made of many axes were tens of MB, and each parameter column 0.8 MB).
 #[derive(Clone)]
-pub struct CaseNames {
+pub struct CaseGrid {
     grid: Option<Arc<Grid>>,
-    points: Vec<GridPoint>,
+    points: Arc<[GridPoint]>,
 }
 
-impl CaseNames {
-    /// The names of `cases` (of one study), in their order.
+impl CaseGrid {
+    /// The grid points of `cases` (of one study), in their order.
     pub fn of(cases: &[StudyCase]) -> Self {
         Self {
             grid: cases.first().map(|c| Arc::clone(&c.recipe.grid)),
@@ -89,14 +90,50 @@ impl CaseNames {
         self.points.is_empty()
     }
 
+    /// The cases `rows` of the list, as a list of their own.
+    pub fn pick(&self, rows: impl IntoIterator<Item = usize>) -> Self {
+        Self { grid: self.grid.clone(), points: rows.into_iter().map(|r| self.points[r]).collect() }
+    }
+
+    /// The name of case `r` of the list; `None` past its end.
+    pub fn name(&self, r: usize) -> Option<String> {
+        Some(self.points.get(r)?.name(self.grid.as_deref()?))
+    }
+
+    /// Case `r`'s value of study column `column` (`None` where it does not set it, or
+    /// past the end).
+    pub fn value(&self, r: usize, column: usize) -> Option<AxisValue> {
+        let (p, grid) = (self.points.get(r)?, self.grid.as_deref()?);
+        grid.value(p.entry as usize, p.flat as usize, column)
+    }
+}
+
+/// The names of a list of cases of one study, each made when it is read.
+#[derive(Clone)]
+pub struct CaseNames(CaseGrid);
+
+impl CaseNames {
+    /// The names of `cases` (of one study), in their order.
+    pub fn of(cases: &CaseGrid) -> Self {
+        Self(cases.clone())
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
     /// The name of case `r` of the list; `None` past its end.
     pub fn get(&self, r: usize) -> Option<String> {
-        Some(self.points.get(r)?.name(self.grid.as_deref()?))
+        self.0.name(r)
     }
 
     /// The names of `rows`, as a list of their own.
     pub fn pick(&self, rows: impl IntoIterator<Item = usize>) -> Self {
-        Self { grid: self.grid.clone(), points: rows.into_iter().map(|r| self.points[r]).collect() }
+        Self(self.0.pick(rows))
     }
 
     /// Every name, in order.
@@ -111,14 +148,65 @@ impl std::fmt::Debug for CaseNames {
     }
 }
 
-const _: () = assert!(std::mem::size_of::<GridPoint>() == 16);
-
 impl PartialEq for CaseNames {
     /// Name by name.
     fn eq(&self, other: &Self) -> bool {
         self.len() == other.len() && self.iter().eq(other.iter())
     }
 }
+
+/// One study column's values over a list of cases of the study, each made when it is
+/// read.
+#[derive(Clone)]
+pub struct CaseValues {
+    cases: CaseGrid,
+    column: usize,
+}
+
+impl CaseValues {
+    /// Study column `column`'s values in `cases`.
+    pub fn of(cases: &CaseGrid, column: usize) -> Self {
+        Self { cases: cases.clone(), column }
+    }
+
+    pub fn len(&self) -> usize {
+        self.cases.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.cases.is_empty()
+    }
+
+    /// Case `r`'s value (`None` where it does not set it, or past the end).
+    pub fn get(&self, r: usize) -> Option<AxisValue> {
+        self.cases.value(r, self.column)
+    }
+
+    /// The values of `rows`, as a list of their own.
+    pub fn pick(&self, rows: impl IntoIterator<Item = usize>) -> Self {
+        Self { cases: self.cases.pick(rows), column: self.column }
+    }
+
+    /// Every value, in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = Option<AxisValue>> + '_ {
+        (0..self.len()).map(|r| self.get(r))
+    }
+}
+
+impl std::fmt::Debug for CaseValues {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter().take(20)).finish()
+    }
+}
+
+impl PartialEq for CaseValues {
+    /// Value by value.
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && self.iter().eq(other.iter())
+    }
+}
+
+const _: () = assert!(std::mem::size_of::<GridPoint>() == 16);
 
 /// What the report reads of a case's model, kept for every case of a study.
 #[derive(Debug, Clone, PartialEq)]

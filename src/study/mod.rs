@@ -16,7 +16,7 @@ mod report;
 pub mod source;
 mod values;
 
-pub use case::{CaseFacts, CaseNames, StudyCase, model_fingerprint};
+pub use case::{CaseFacts, CaseGrid, CaseNames, CaseValues, StudyCase, model_fingerprint};
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use params::{AxisValue, Param};

@@ -13,8 +13,17 @@ use std::rc::Rc;
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
     match table.column(column) {
         Some(ColumnData::Number(v)) => Ok(v.iter().collect()),
+        Some(ColumnData::Values { values, words: false }) => Ok(values
+            .iter()
+            .map(|v| match v {
+                Some(crate::study::AxisValue::Number(x)) => Some(x),
+                _ => None,
+            })
+            .collect()),
         Some(ColumnData::Index(v)) => Ok(v.iter().map(|&i| Some(i as f64)).collect()),
-        Some(ColumnData::Text(_) | ColumnData::Names(_)) => Err(format!("column `{column}` holds words, not numbers")),
+        Some(ColumnData::Text(_) | ColumnData::Names(_) | ColumnData::Values { words: true, .. }) => {
+            Err(format!("column `{column}` holds words, not numbers"))
+        }
         None => Err(format!(
             "no column `{column}`; the table has: {}",
             table.columns.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
@@ -27,11 +36,13 @@ fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> 
 type Label = Rc<str>;
 
 fn labels(table: &PeakTable, column: &str) -> Result<Vec<Label>, String> {
-    let texts: Box<dyn Iterator<Item = String>> = match table.column(column) {
+    let cells = table.column(column).map(ColumnData::materialized);
+    let texts: Box<dyn Iterator<Item = String>> = match cells.as_deref() {
+        // Made above: a column of names or parameter values is text or numbers here.
+        Some(ColumnData::Names(_) | ColumnData::Values { .. }) => Box::new(std::iter::empty()),
         Some(ColumnData::Text(v)) => Box::new(v.iter().map(|s| s.as_deref().unwrap_or("-").to_string())),
         Some(ColumnData::Number(v)) => Box::new(v.iter().map(|x| x.map_or("-".into(), |x| format!("{x}")))),
         Some(ColumnData::Index(v)) => Box::new(v.iter().map(|x| x.to_string())),
-        Some(ColumnData::Names(v)) => Box::new(v.iter()),
         None => return Err(format!("no column `{column}` to group by")),
     };
     let mut shared: HashSet<Label> = HashSet::new();
@@ -86,7 +97,7 @@ fn group_words(parts: &[(&str, &str, bool)]) -> String {
 pub fn peak_chart(table: &PeakTable, x: &str, y: &str, by: &[&str], bounds: &[Bound]) -> Result<Chart, String> {
     let (xs, ys) = (numbers(table, x)?, numbers(table, y)?);
     let groups: Vec<Vec<Label>> = by.iter().map(|b| labels(table, b)).collect::<Result<_, _>>()?;
-    let words: Vec<bool> = by.iter().map(|b| matches!(table.column(b), Some(ColumnData::Text(_)))).collect();
+    let words: Vec<bool> = by.iter().map(|b| table.column(b).is_some_and(ColumnData::is_words)).collect();
     let mut series: Vec<Series> = vec![];
     for row in 0..table.n_rows() {
         let (Some(xv), Some(yv)) = (xs[row], ys[row]) else { continue };
@@ -273,7 +284,9 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
         for y in &ys {
             for (v, p, n_parts, rows) in &parts {
                 // `rows` are in ascending order.
-                let part = table.rows_where(|r| rows.binary_search(&r).is_ok());
+                // The columns the chart reads, of its rows.
+                let read: Vec<&str> = [x.as_str(), y].into_iter().chain(by.iter().copied()).collect();
+                let part = table.columns_of_rows_where(&read, |r| rows.binary_search(&r).is_ok());
                 let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) else { continue };
                 let mut stem = format!("{y}_vs_{x}");
                 let mut context = vec![];
