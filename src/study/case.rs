@@ -113,7 +113,7 @@ impl CaseGrid {
 pub struct CaseNames(CaseGrid);
 
 impl CaseNames {
-    /// The names of `cases` (of one study), in their order.
+    /// The names of the cases of `cases`, in their order.
     pub fn of(cases: &CaseGrid) -> Self {
         Self(cases.clone())
     }
