@@ -172,7 +172,9 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
     for (i, b) in file.bounds.iter().enumerate() {
         let Some(col) = crate::response::columns::peak_column(&b.column) else { continue };
         let mut why = None;
-        let missing: Vec<String> = cases
+        // The cases without a value, and the first five by name (names are made when
+        // asked for: not every one of up to 100,000).
+        let missing: Vec<&StudyCase> = cases
             .iter()
             .filter(|c| match c.facts.meets(col.needs) {
                 Ok(()) => false,
@@ -181,10 +183,9 @@ fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut R
                     true
                 }
             })
-            .map(|c| c.name())
             .collect();
         if let Some(why) = why {
-            let shown: Vec<&str> = missing.iter().take(5).map(String::as_str).collect();
+            let shown: Vec<String> = missing.iter().take(5).map(|c| c.name()).collect();
             let more = if missing.len() > 5 { format!(" and {} more", missing.len() - 5) } else { String::new() };
             report.value(
                 &[Step::Key("bound"), Step::Index(i), Step::Key("column")],

@@ -11,23 +11,21 @@ use std::collections::{HashMap, HashSet};
 use std::rc::Rc;
 
 fn numbers(table: &PeakTable, column: &str) -> Result<Vec<Option<f64>>, String> {
-    match table.column(column) {
-        Some(ColumnData::Number(v)) => Ok(v.iter().collect()),
-        Some(ColumnData::Values { values, words: false }) => Ok(values
-            .iter()
-            .map(|v| match v {
-                Some(crate::study::AxisValue::Number(x)) => Some(x),
-                _ => None,
-            })
-            .collect()),
-        Some(ColumnData::Index(v)) => Ok(v.iter().map(|&i| Some(i as f64)).collect()),
-        Some(ColumnData::Text(_) | ColumnData::Names(_) | ColumnData::Values { words: true, .. }) => {
-            Err(format!("column `{column}` holds words, not numbers"))
-        }
-        None => Err(format!(
+    let Some(data) = table.column(column) else {
+        return Err(format!(
             "no column `{column}`; the table has: {}",
             table.columns.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
-        )),
+        ));
+    };
+    let words = || format!("column `{column}` holds words, not numbers");
+    if data.is_words() {
+        return Err(words());
+    }
+    // Parameter values made into the numbers the files hold.
+    match &*data.materialized() {
+        ColumnData::Number(v) => Ok(v.iter().collect()),
+        ColumnData::Index(v) => Ok(v.iter().map(|&i| Some(i as f64)).collect()),
+        _ => Err(words()),
     }
 }
 
