@@ -13,8 +13,9 @@
 //! also follow by hand: antisymmetric modes are those of one simply supported span (nπ),
 //! symmetric ones those of a pinned-clamped span (tan λ = tanh λ: 3.9266, 7.0686).
 //!
-//! The Rayleigh damping of a continuous beam is set on these two lowest modes: checked
-//! against the same values.
+//! The Rayleigh damping of a continuous beam is matched at its first mode and at the
+//! EN 1990 A2 cut-off max(30 Hz, 1.5 n0, n3), n0 and n3 from the same values: checked
+//! against them.
 
 mod common;
 
@@ -62,7 +63,9 @@ fn check(n_spans: usize, lambdas: &[f64]) {
     }
     let (w1, w2) = tb.span_damping[0].matched_rad_per_s;
     common::assert_close("Rayleigh ω₁", w1, (lambdas[0] / s.length_m).powi(2) * c, 0.005);
-    common::assert_close("Rayleigh ω₂", w2, (lambdas[1] / s.length_m).powi(2) * c, 0.005);
+    let n = |i: usize| (lambdas[i] / s.length_m).powi(2) * c / (2.0 * PI);
+    let cut_off_hz = 30f64.max(1.5 * n(0)).max(n(2));
+    common::assert_close("Rayleigh at the EN cut-off", w2, 2.0 * PI * cut_off_hz, 0.005);
     assert!(tb.span_damping.iter().all(|r| *r == tb.span_damping[0]), "one beam, one damping");
 }
 

@@ -181,33 +181,114 @@ fn modal_series(span: &Span, zeta: &[f64], axles_behind_front_m: &[f64], load_n:
     (w_max, a_max)
 }
 
+/// Each mode's damping ratio under vtb's Rayleigh fit of a bridge beam, by hand: ζ at
+/// `ω₁` and at the EN cut-off `ω_c = 2π max(30 Hz, 1.5 n0, n3)`, so
+/// `ζ_n = ζ (ω₁ ω_c + ω_n²) / (ω_n (ω₁ + ω_c))` (Chopra 2012, eq. 11.4.9), for the
+/// modes of a simply supported span up to the cut-off.
+fn rayleigh_ratios_up_to_the_cut_off(span: &Span) -> Vec<f64> {
+    let c = (span.section.flexural_rigidity_nm2() / span.section.mass_per_length_kg_per_m).sqrt();
+    let w = |n: usize| (n as f64 * PI / span.length_m).powi(2) * c;
+    let w_c = (2.0 * PI * 30.0).max(1.5 * w(1)).max(w(3));
+    let z = span.damping();
+    (1..)
+        .map(w)
+        .take_while(|&wn| wn <= w_c * (1.0 + 1e-9))
+        .map(|wn| z * (w(1) * w_c + wn * wn) / (wn * (w(1) + w_c)))
+        .collect()
+}
+
 /// TEST GOAL: HSLM-A1 (50 axles of 170 kN, D = 18 m) on the bare 25 m span of the
 /// shipped EN study, at the first resonance v = n0 D = 64.6 m/s and off it at 50 m/s:
-/// the midspan deflection within 1 % and the EN-band deck acceleration within 3 % of a
-/// modal moving-load series with the three modes up to the EN cut-off (n3 = 9 n0 =
-/// 32.3 Hz > 30 Hz) and each mode's damping ratio from the span's Rayleigh damping.
+/// at dt = 0.5 ms (62 steps per period of n3), the midspan deflection within 1 % and the
+/// EN-band deck acceleration (the bridge's modes up to the cut-off,
+/// `observation.en_band = "modal"`) within 1 % of a modal
+/// moving-load series with the three modes up to the EN cut-off (n3 = 9 n0 = 32.3 Hz >
+/// 30 Hz) and each mode's damping ratio from the span's Rayleigh damping; and never more
+/// than 3 % below the same series with the stated ratio on every mode (issue 33: the fit
+/// on modes 1 and 2 gave mode 3 1.89 ζ and lowered the acceleration by up to 17.5 %).
 #[test]
 fn hslm_a1_on_a_bare_span_matches_the_modal_series_at_and_off_resonance() {
     let span = shipped_span();
     let c = (span.section.flexural_rigidity_nm2() / span.section.mass_per_length_kg_per_m).sqrt();
     let n0 = PI / (2.0 * span.length_m.powi(2)) * c;
     assert!((n0 - 3.59).abs() < 0.01, "n0 by hand {n0}");
-    // Rayleigh damping fitted to ζ at modes 1 and 2 (ω₂ = 4ω₁): ζ₃ = ζ (ω₁ω₂ + ω₃²)/(ω₃(ω₁+ω₂)).
-    let w1 = 2.0 * PI * n0;
-    let (w2, w3) = (4.0 * w1, 9.0 * w1);
-    let zeta3 = span.damping() * (w1 * w2 + w3 * w3) / (w3 * (w1 + w2));
-    let zeta = [span.damping(), span.damping(), zeta3];
+    let zeta = rayleigh_ratios_up_to_the_cut_off(&span);
+    // n3 = 32.3 Hz is the cut-off: ζ on modes 1 and 3, (9 + 16)/(4 · 10) ζ = 0.625 ζ on mode 2.
+    assert_eq!(zeta.len(), 3);
+    common::assert_close("ζ₂", zeta[1], 0.625 * span.damping(), 1e-12);
+    common::assert_close("ζ₃", zeta[2], span.damping(), 1e-12);
     let axles = Hslm::A1.axle_positions_m();
     for v in [n0 * 18.0, 50.0] {
         let mut case = bare_deck(span, 400.0);
         case.train.hslm = Some(Hslm::A1);
         case.run.speed_m_per_s = v;
-        case.run.time_step_s = 0.001;
+        case.run.time_step_s = 0.0005;
         case.run.element_length_m = 0.25;
         case.run.max_advance_per_step = None;
         let peaks = run(&case, false);
         let (w_ref, a_ref) = modal_series(&span, &zeta, &axles, 170e3, v);
         common::assert_close(&format!("deflection at {v:.1} m/s"), peaks.bridge_disp_mm(), w_ref * 1e3, 0.01);
-        common::assert_close(&format!("EN acceleration at {v:.1} m/s"), peaks.bridge_acc_en_ms2(), a_ref, 0.03);
+        common::assert_close(&format!("EN acceleration at {v:.1} m/s"), peaks.bridge_acc_en_ms2(), a_ref, 0.01);
+        let (_, a_stated) = modal_series(&span, &[span.damping(); 3], &axles, 170e3, v);
+        assert!(
+            peaks.bridge_acc_en_ms2() >= 0.97 * a_stated,
+            "{} vs {a_stated} at {v:.1} m/s",
+            peaks.bridge_acc_en_ms2()
+        );
+    }
+}
+
+/// TEST GOAL: the modal EN band is the modal series: on bare simply supported spans under
+/// a row of moving forces, `bridge_acc_en_ms2` equals an independent modal moving-load
+/// series of the modes up to the EN cut-off, with the damping vtb applies to each mode,
+/// within 1 % at every speed, at dt = 0.5 ms (62 steps per period of the 32-42 Hz cut-off
+/// modes). Two spans: the paper's 30 m (n0 = 4.64 Hz, cut-off n3 = 41.8 Hz, three modes)
+/// and a long 40 m one (n0 = 2.0 Hz: cut-off 30 Hz, modes 1-3 below it); speeds off and
+/// near their resonances.
+#[test]
+fn the_modal_en_band_is_the_modal_series_of_the_modes_up_to_the_cut_off() {
+    let mut long = preset::paper_span();
+    long.length_m = 40.0;
+    long.section.second_moment_m4 = 1.6;
+    for span in [preset::paper_span(), long] {
+        let zeta = rayleigh_ratios_up_to_the_cut_off(&span);
+        assert_eq!(zeta.len(), 3, "three modes up to the cut-off");
+        let axles = [0.0, 2.5, 17.5, 20.0, 25.0, 27.5, 42.5, 45.0];
+        for v in [30.0, 55.0, 83.3] {
+            let mut case = bare_deck(span, 60.0);
+            case.train.axles = axles.iter().map(|&d| Axle { position_m: d, load_kn: 140.0 }).collect::<Vec<_>>();
+            case.run.speed_m_per_s = v;
+            case.run.time_step_s = 0.0005;
+            case.run.element_length_m = 0.25;
+            case.run.max_advance_per_step = None;
+            let peaks = run(&case, false);
+            let (_, a_ref) = modal_series(&span, &zeta, &axles, 140e3, v);
+            common::assert_close(&format!("{} m span, {v} m/s", span.length_m), peaks.bridge_acc_en_ms2(), a_ref, 0.01);
+        }
+    }
+}
+
+/// TEST GOAL: a moving force's contact force is its axle load by definition, not a
+/// result: the contact, unloading, contact-loss, landing and wheel-load columns of a
+/// moving-force row are empty (NaN in the peaks, null in the table), on the load path and
+/// through the coupled step alike; the car's own rows keep them.
+#[test]
+fn moving_forces_leave_the_contact_columns_empty() {
+    use vtb::response::columns::{Needs, PEAK_COLUMNS};
+    let mut forces = paper_case(IrregularityKind::Dip);
+    forces.run.vehicle_model = VehicleModel::MovingForces;
+    let contact_columns: Vec<_> = PEAK_COLUMNS.iter().filter(|c| c.needs == Needs::Vehicle).collect();
+    assert_eq!(contact_columns.len(), 8, "{:?}", contact_columns.iter().map(|c| c.name).collect::<Vec<_>>());
+    for through_coupled_step in [false, true] {
+        let p = run(&forces, through_coupled_step);
+        for c in &contact_columns {
+            assert!((c.value)(&p).is_nan(), "{} = {} for moving forces", c.name, (c.value)(&p));
+        }
+        assert!(p.bridge_disp_mm() > 0.0);
+    }
+    let vehicle = run(&paper_case(IrregularityKind::Dip), false);
+    // (No landing under rigid contact: that column is empty for the car as well.)
+    for c in contact_columns.iter().filter(|c| c.name != "contact_impact_max_kn") {
+        assert!(!(c.value)(&vehicle).is_nan(), "{} empty for the paper car", c.name);
     }
 }

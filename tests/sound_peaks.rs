@@ -12,7 +12,7 @@
 mod common;
 
 use vtb::model::Case;
-use vtb::model::observation::PeakWindow;
+use vtb::model::observation::{EnBand, PeakWindow};
 use vtb::model::preset::{IrregularityKind, paper_case};
 use vtb::response::CasePeaks;
 use vtb::response::columns::PEAK_COLUMNS;
@@ -77,8 +77,9 @@ fn peaks_come_from_the_passage_window() {
     assert!((p.window_end_s - leaves).abs() <= 0.005 + 1e-9, "window closes at {}", p.window_end_s);
     for col in PEAK_COLUMNS {
         let t = (col.time)(&p);
-        // contact_loss_s is over the whole run; a value the case lacks has no time.
-        if col.name != "contact_loss_s" && (col.value)(&p).is_finite() {
+        // contact_loss_s and energy_balance_error are over the whole run (the latter's
+        // time is when the balance erred most); a value the case lacks has no time.
+        if !["contact_loss_s", "energy_balance_error"].contains(&col.name) && (col.value)(&p).is_finite() {
             assert!(t.is_finite(), "{} has no time", col.name);
             assert!(t >= p.window_start_s && t <= p.window_end_s, "{} at {t} s, outside the window", col.name);
         }
@@ -121,11 +122,18 @@ fn the_en_band_of_the_paper_span_and_its_deck_acceleration() {
     common::assert_close("cut-off (Hz)", band.keep_up_to_hz, 9.0 * 4.639, 1e-3);
     common::assert_close("stop (Hz)", band.remove_from_hz, 1.5 * 9.0 * 4.639, 1e-3);
     // On the smooth track the deck moves at low frequencies: the band-limited value is
-    // the raw one within a few percent.
-    let p = peaks(&case);
-    common::assert_close("EN-band vs raw deck acceleration", p.bridge_acc_en_ms2(), p.bridge_acc_ms2(), 0.05);
-    // With the dip the raw value holds contact frequencies far above the band.
-    let dip = peaks(&sweep_dip(62.0, 60.0));
+    // the raw one within a few percent, by either definition of the band.
+    for en_band in [EnBand::Modal, EnBand::Lowpass] {
+        let mut c = case.clone();
+        c.observation.en_band = en_band;
+        let p = peaks(&c);
+        common::assert_close("EN-band vs raw deck acceleration", p.bridge_acc_en_ms2(), p.bridge_acc_ms2(), 0.05);
+    }
+    // With the dip the raw value holds contact frequencies far above the band, which
+    // the low-pass takes out.
+    let mut dip_case = sweep_dip(62.0, 60.0);
+    dip_case.observation.en_band = EnBand::Lowpass;
+    let dip = peaks(&dip_case);
     assert!(
         dip.bridge_acc_en_ms2() < 0.8 * dip.bridge_acc_ms2(),
         "{} vs {}",

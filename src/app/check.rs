@@ -46,6 +46,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
         .collect();
     let first_lost = lost.first().map(|&r| table.case_label(r));
     warnings.extend(crate::report::warnings::contact_loss_warning(lost.len(), first_lost));
+    warnings.extend(crate::report::warnings::energy_balance_warning(&table));
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {}", w.line());

@@ -3,6 +3,7 @@
 
 pub mod assembly;
 pub mod beam_element;
+pub mod beam_modes;
 pub mod dof_map;
 pub mod hermite;
 pub mod mesh;

@@ -3,7 +3,8 @@
 //! ```text
 //! ζ_n = α / (2 ω_n) + β ω_n / 2,  ζ_1 = ζ_2 = ζ  =>  α = 2ζ ω₁ω₂/(ω₁+ω₂),  β = 2ζ/(ω₁+ω₂)
 //! ```
-//! For a simply supported Euler-Bernoulli span `ω_n = (nπ/L)² √(EI/m)`.
+//! For a simply supported Euler-Bernoulli span `ω_n = (nπ/L)² √(EI/m)`. A bridge beam is
+//! matched at its first mode and at the EN 1990 A2 cut-off ([`RayleighDamping::beam`]).
 //!
 //! # References
 //! A. K. Chopra, *Dynamics of Structures*, 4th ed. (2012), section 11.4.1.
@@ -39,16 +40,19 @@ impl RayleighDamping {
         Self::from_two_modes(zeta, w(1.0), w(2.0))
     }
 
-    /// On the first two bending modes of a beam of one or more spans, continuous over its
-    /// interior supports: the closed form for one span, else the two lowest
-    /// eigenfrequencies of a dense model with 16 elements per span (first two modes
-    /// converged to about 1e-6).
+    /// The damping of a bridge beam (one span, or several continuous over their interior
+    /// supports) with ratio `zeta`: matched at the first bending mode `n0` and at the EN
+    /// 1990 A2 cut-off `max(30 Hz, 1.5 n0, n3)` ([`super::beam_modes::en_cut_off_hz`]), so
+    /// that every mode the deck-acceleration check counts has at most `zeta` (a Rayleigh
+    /// curve lies below its value between the two matched frequencies): on the safe side
+    /// for the acceleration, and exact on the modes that govern it, the first and, on a
+    /// simply supported span, the third (`n3 = 9 n0` is the cut-off from n0 = 3.33 Hz up).
+    /// Fitting modes 1 and 2 instead gave mode 3 of a simply supported span
+    /// `ζ₃ = ζ (4 + 81)/(9 · 5) = 1.89 ζ` and lowered its EN-band acceleration (issue 33).
     pub fn beam(zeta: f64, spans: &[crate::model::layout::Span]) -> Self {
-        if let [one] = spans {
-            return Self::simply_supported(zeta, one.length_m, &one.section);
-        }
-        let w = continuous_beam_frequencies(spans, 16);
-        Self::from_two_modes(zeta, w[0], w[1])
+        let f = super::beam_modes::beam_frequencies_hz(spans);
+        let cut_off = super::beam_modes::en_cut_off_hz(&f);
+        Self::from_two_modes(zeta, 2.0 * PI * f[0], 2.0 * PI * cut_off)
     }
 
     /// Damping ratio this gives at circular frequency `w` (rad/s).
@@ -57,57 +61,32 @@ impl RayleighDamping {
     }
 }
 
-/// Circular frequencies (rad/s, ascending) of a beam over `spans`, pinned at every
-/// support, continuous over the interior ones, `per_span` elements per span.
-pub fn continuous_beam_frequencies(spans: &[crate::model::layout::Span], per_span: usize) -> Vec<f64> {
-    use super::beam_element::{consistent_mass, stiffness};
-    use nalgebra::DMatrix;
-    let n_nodes = spans.len() * per_span + 1;
-    // DOFs 2i (w) and 2i+1 (θ) of node i; supports (every per_span-th node) lose w.
-    let support = |i: usize| i.is_multiple_of(per_span);
-    let mut map = vec![None; 2 * n_nodes];
-    let mut next = 0;
-    for i in 0..n_nodes {
-        for (d, fixed) in [(2 * i, support(i)), (2 * i + 1, false)] {
-            if !fixed {
-                map[d] = Some(next);
-                next += 1;
-            }
-        }
-    }
-    let (mut k, mut m): (DMatrix<f64>, DMatrix<f64>) = (DMatrix::zeros(next, next), DMatrix::zeros(next, next));
-    for (s, span) in spans.iter().enumerate() {
-        let h = span.length_m / per_span as f64;
-        let (ke, me) = (
-            stiffness(span.section.flexural_rigidity_nm2(), h),
-            consistent_mass(span.section.mass_per_length_kg_per_m, h),
-        );
-        for e in 0..per_span {
-            let node = s * per_span + e;
-            let eqs = [map[2 * node], map[2 * node + 1], map[2 * node + 2], map[2 * node + 3]];
-            for a in 0..4 {
-                for b in 0..4 {
-                    if let (Some(i), Some(j)) = (eqs[a], eqs[b]) {
-                        k[(i, j)] += ke[(a, b)];
-                        m[(i, j)] += me[(a, b)];
-                    }
-                }
-            }
-        }
-    }
-    let l = m.cholesky().expect("consistent mass is positive definite").l();
-    let l_inv = l.try_inverse().expect("invertible");
-    let a = &l_inv * k * l_inv.transpose();
-    let a = (&a + a.transpose()) * 0.5;
-    let mut w2: Vec<f64> = a.symmetric_eigenvalues().iter().map(|v| v.max(0.0).sqrt()).collect();
-    w2.sort_by(f64::total_cmp);
-    w2
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::preset;
+
+    /// The bridge beam's fit: the paper span (n0 = 4.639 Hz, n3 = 41.75 Hz = the cut-off)
+    /// gets exactly ζ on modes 1 and 3 and less on mode 2, `ζ (ω₁ω₃ + ω₂²)/(ω₂(ω₁ + ω₃))
+    /// = ζ (9 + 16)/(4 · 10) = 0.625 ζ` (hand value); a stiff 10 m span whose n3 lies
+    /// far above 30 Hz the same; a long span (n3 < 30 Hz) is matched at 30 Hz.
+    #[test]
+    fn a_bridge_beam_is_matched_at_n0_and_the_en_cut_off() {
+        let s = preset::paper_span();
+        let r = RayleighDamping::beam(0.02, &[s]);
+        let w1 = 2.0 * PI * 4.639_f64;
+        assert!((r.matched_rad_per_s.0 / w1 - 1.0).abs() < 1e-3);
+        assert!((r.matched_rad_per_s.1 / r.matched_rad_per_s.0 - 9.0).abs() < 1e-12);
+        let w = r.matched_rad_per_s.0;
+        assert!((r.ratio_at(w) - 0.02).abs() < 1e-14);
+        assert!((r.ratio_at(9.0 * w) - 0.02).abs() < 1e-14);
+        assert!((r.ratio_at(4.0 * w) - 0.625 * 0.02).abs() < 1e-14);
+        let mut long = s;
+        long.length_m = 60.0;
+        let r = RayleighDamping::beam(0.01, &[long]);
+        assert!((r.matched_rad_per_s.1 / (2.0 * PI) - 30.0).abs() < 1e-9, "{:?}", r.matched_rad_per_s);
+        assert!(r.ratio_at(r.matched_rad_per_s.0 * 3.0) < 0.01);
+    }
 
     #[test]
     fn matches_the_ratio_on_both_modes() {

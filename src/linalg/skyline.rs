@@ -113,6 +113,21 @@ impl SkylineMatrix {
         mul_add(self, x, y);
     }
 
+    /// `xᵀ A x`, in one pass over the stored rows.
+    pub fn quadratic_form(&self, x: &[f64]) -> f64 {
+        let p = &self.profile;
+        assert_eq!(x.len(), p.order());
+        let mut sum = 0.0;
+        for (i, &xi) in x.iter().enumerate() {
+            let (f, start) = (p.first[i], p.offset[i]);
+            let row = &self.values[start..start + i - f + 1];
+            let (below, diagonal) = row.split_at(i - f);
+            let off: f64 = below.iter().zip(&x[f..i]).map(|(a, xj)| a * xj).sum();
+            sum += xi * (2.0 * off + diagonal[0] * xi);
+        }
+        sum
+    }
+
     /// The full matrix, row-major, for tests and small checks.
     pub fn to_dense(&self) -> Vec<Vec<f64>> {
         let n = self.order();
@@ -153,4 +168,29 @@ fn dot_scatter(a: &[f64], x: &[f64], s: f64, y: &mut [f64]) -> f64 {
         y[k] += a[k] * s;
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `xᵀ A x` from the stored rows equals the dense double sum.
+    #[test]
+    fn quadratic_form_matches_the_dense_sum() {
+        let profile = SkylineProfile::from_pairs(5, [(0, 1), (1, 3), (2, 4), (0, 0), (4, 4)]);
+        let mut a = SkylineMatrix::zeros(profile);
+        let entries =
+            [(0, 0, 4.0), (1, 0, -1.5), (1, 1, 3.0), (3, 1, 0.25), (2, 2, 2.0), (4, 2, -0.7), (3, 3, 1.0), (4, 4, 5.0)];
+        for (i, j, v) in entries {
+            a.add(i, j, v);
+        }
+        let x = [0.3, -1.2, 2.0, 0.7, -0.4];
+        let dense = a.to_dense();
+        let want: f64 = (0..5).map(|i| (0..5).map(|j| x[i] * dense[i][j] * x[j]).sum::<f64>()).sum();
+        assert!(
+            (a.quadratic_form(&x) - want).abs() < 1e-12 * want.abs().max(1.0),
+            "{} vs {want}",
+            a.quadratic_form(&x)
+        );
+    }
 }

@@ -26,6 +26,33 @@ impl PeakWindow {
     }
 }
 
+/// How `bridge_acc_en_ms2`, the deck acceleration EN 1990 A2 limits, is taken from the
+/// response (A2.4.4.2.1(4)P: frequencies up to `max(30 Hz, 1.5 n0, n3)`, "including
+/// consideration of associated mode shapes").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EnBand {
+    /// The acceleration of the bridge beam's own bending modes up to the cut-off: the
+    /// deck's acceleration field projected on each mass-normalised bare-deck mode
+    /// `φ_k` with `f_k <= cut-off`, `a_EN(x) = Σ_k φ_k(x) φ_kᵀ M_b q̈_b`, at every step.
+    /// What a modal-superposition design code computes.
+    #[default]
+    Modal,
+    /// The raw deck acceleration at the point through a zero-phase low-pass: flat up to
+    /// the cut-off, a raised-cosine roll-off to zero at the beam's next mode (or
+    /// 1.5 x the cut-off), `crate::signal::low_pass_zero_phase`.
+    Lowpass,
+}
+
+impl EnBand {
+    pub fn name(self) -> &'static str {
+        match self {
+            EnBand::Modal => "modal",
+            EnBand::Lowpass => "lowpass",
+        }
+    }
+}
+
 /// Default length of track before and after the bridge that the passage window takes in
 /// (m). 10 m, about half a car: the wheels' crossing of the embankment-bridge joint,
 /// where the support changes, is inside; the paper car's start on the embankment (front
@@ -58,6 +85,9 @@ pub struct Observation {
     /// takes in (m), >= 0.
     #[serde(default = "default_approach_m")]
     pub approach_m: f64,
+    /// How the EN-band deck acceleration is taken; the bridge's modes by default.
+    #[serde(default)]
+    pub en_band: EnBand,
 }
 
 impl Default for Observation {
@@ -68,6 +98,7 @@ impl Default for Observation {
             extra_bridge_points_m: vec![],
             peak_window: PeakWindow::default(),
             approach_m: DEFAULT_APPROACH_M,
+            en_band: EnBand::default(),
         }
     }
 }

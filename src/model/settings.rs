@@ -30,16 +30,61 @@ pub enum Integrator {
         #[serde(default = "default_theta")]
         theta: f64,
     },
+    /// Generalized-α (Chung and Hulbert 1993): second order, unconditionally stable,
+    /// numerical damping set by the spectral radius at infinite frequency `rho_inf` in
+    /// [0, 1] (1: none, average acceleration; 0: the high modes removed in one step) and
+    /// little of it in the low modes.
+    GeneralizedAlpha {
+        #[serde(default = "default_rho_inf")]
+        rho_inf: f64,
+    },
 }
 
 fn default_theta() -> f64 {
     1.4
 }
 
+/// ρ∞ of `{ scheme = "generalized_alpha" }` when the study gives none.
+pub const DEFAULT_RHO_INF: f64 = 0.8;
+
+fn default_rho_inf() -> f64 {
+    DEFAULT_RHO_INF
+}
+
+/// The parameters of the generalized-α method for a spectral radius `rho_inf` at
+/// infinite frequency (Chung and Hulbert 1993, eqs. 25 and 17-20):
+/// ```text
+/// α_m = (2ρ∞ - 1)/(ρ∞ + 1)   α_f = ρ∞/(ρ∞ + 1)   γ = ½ - α_m + α_f   β = ¼ (1 - α_m + α_f)²
+/// ```
+/// in their convention: the equation of motion holds at `M a(n+1-α_m) + C v(n+1-α_f) +
+/// K u(n+1-α_f) = f(t(n+1-α_f))`, with Newmark's update of `u` and `v`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeneralizedAlphaParameters {
+    pub alpha_m: f64,
+    pub alpha_f: f64,
+    pub gamma: f64,
+    pub beta: f64,
+}
+
+impl GeneralizedAlphaParameters {
+    pub fn new(rho_inf: f64) -> Self {
+        let alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+        let alpha_f = rho_inf / (rho_inf + 1.0);
+        let gamma = 0.5 - alpha_m + alpha_f;
+        let beta = 0.25 * (1.0 - alpha_m + alpha_f).powi(2);
+        Self { alpha_m, alpha_f, gamma, beta }
+    }
+}
+
 impl Integrator {
-    /// (γ, β) of the Newmark schemes; Wilson-θ is not one (γ = ½, β = ⅙ over θΔt).
+    /// (γ, β) of the Newmark schemes; Wilson-θ is not one (γ = ½, β = ⅙ over θΔt);
+    /// generalized-α's Newmark update.
     pub fn gamma_beta(&self) -> (f64, f64) {
         match *self {
+            Integrator::GeneralizedAlpha { rho_inf } => {
+                let p = GeneralizedAlphaParameters::new(rho_inf);
+                (p.gamma, p.beta)
+            }
             Integrator::AverageAcceleration => (0.5, 0.25),
             Integrator::DampedNewmark { gamma } => (gamma, 0.25 * (gamma + 0.5) * (gamma + 0.5)),
             Integrator::Newmark { gamma, beta } => (gamma, beta),
@@ -47,12 +92,34 @@ impl Integrator {
         }
     }
 
-    /// True when the scheme damps the highest frequencies (γ > ½, or Wilson-θ).
+    /// True when the scheme damps the highest frequencies (γ > ½, Wilson-θ, or
+    /// generalized-α with ρ∞ < 1).
     pub fn is_dissipative(&self) -> bool {
         matches!(self, Integrator::WilsonTheta { .. }) || self.gamma_beta().0 > 0.5 + 1e-12
     }
 
+    /// The scheme's name as a study spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::AverageAcceleration => "average_acceleration",
+            Integrator::DampedNewmark { .. } => "damped_newmark",
+            Integrator::Newmark { .. } => "newmark",
+            Integrator::WilsonTheta { .. } => "wilson_theta",
+            Integrator::GeneralizedAlpha { .. } => "generalized_alpha",
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
+        if let Integrator::GeneralizedAlpha { rho_inf } = *self {
+            if !(rho_inf.is_finite() && (0.0..=1.0).contains(&rho_inf)) {
+                return Err(ModelError::invalid(
+                    ParamPath::parse("run.integrator.rho_inf"),
+                    rho_inf,
+                    "in [0, 1] (1: no numerical damping, 0: the most)",
+                ));
+            }
+            return Ok(());
+        }
         if let Integrator::WilsonTheta { theta } = *self {
             if !(theta.is_finite() && (1.37..=2.0).contains(&theta)) {
                 return Err(ModelError::invalid(

@@ -235,7 +235,9 @@ fn integration(case: &Case) -> String {
     let extra = scheme.numerical_damping_ratio(2.0 * std::f64::consts::PI * n0);
     // Below 1e-7 (1e-5 percentage points) it is the rounding of the eigenvalue solve.
     let damping = if extra.abs() < 1e-7 {
-        "it adds no numerical damping".to_string()
+        "it adds no numerical damping, and is stable here because moving forces leave the system's matrices \
+         constant (with vehicles on the rail it is not: docs/stability.md)"
+            .to_string()
     } else {
         format!(
             "its numerical damping at n0 is {:.4} percentage points on top of the structural damping",

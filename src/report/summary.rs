@@ -27,7 +27,11 @@ pub struct SummaryHeader<'a> {
 pub fn initial_state_words(cases: &[crate::study::StudyCase]) -> String {
     use crate::model::settings::InitialState;
     let rest = cases.iter().filter(|c| c.facts.initial_state == InitialState::Rest).count();
-    let equilibrium = "from the static equilibrium of the vehicle standing on the track (no start-up transient)";
+    let vehicles = cases.iter().any(|c| c.facts.meets(crate::response::columns::Needs::Vehicle).is_ok());
+    let equilibrium = match vehicles {
+        true => "from the static equilibrium of the vehicle standing on the track (no start-up transient)",
+        false => "from the static deflection under the moving forces where they stand (no start-up transient)",
+    };
     let at_rest = "at rest in the unloaded position, the wheel loads applied at once (run.initial_state = \"rest\")";
     match rest {
         0 => format!("Each case starts {equilibrium}."),

@@ -4,6 +4,7 @@
 //! copied into every row's `message`; one that only some cases have, or that differs
 //! from case to case, is case-specific and stays in those rows.
 
+use crate::solve::ENERGY_WARNING_RATIO;
 use crate::study::StudyCase;
 use std::collections::HashSet;
 
@@ -88,6 +89,32 @@ pub fn contact_loss_warning(cases: usize, first_case: Option<String>) -> Option<
             .into(),
         cases,
         first_case: first_case?,
+        every_case: false,
+    })
+}
+
+/// The warning for the sound rows whose energy balance is off by more than
+/// [`ENERGY_WARNING_RATIO`] (column `energy_balance_error`): their step is too coarse for
+/// the balance to close. `None` when there are none.
+pub fn energy_balance_warning(table: &super::table::PeakTable) -> Option<WarningNote> {
+    let errors = table.numbers("energy_balance_error")?;
+    let status = table.texts("status")?;
+    let mut off = (0..table.n_rows()).filter(|&r| {
+        status[r].as_deref() == Some(super::table::STATUS_OK) && errors.get(r).is_some_and(|e| e > ENERGY_WARNING_RATIO)
+    });
+    let first = off.next()?;
+    let worst = (0..table.n_rows()).filter_map(|r| errors.get(r)).fold(0.0, f64::max);
+    Some(WarningNote {
+        kind: "energy_balance".into(),
+        text: format!(
+            "the energy balance does not close to {:.0} % (column energy_balance_error, worst {worst:.3}): the \
+             solution made up that share of the energy the system held, so its step is too coarse for the \
+             peaks (rail accelerations first); halve run.time_step_s and compare, or bound energy_balance_error \
+             (docs/stability.md)",
+            100.0 * ENERGY_WARNING_RATIO
+        ),
+        cases: 1 + off.count(),
+        first_case: table.case_label(first),
         every_case: false,
     })
 }

@@ -76,6 +76,7 @@ pub fn write_results(
     let contact_loss_cases = usize::from(first_lost.is_some()) + lost_cases.count();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(contact_loss_cases, first_lost));
+    warnings.extend(super::warnings::energy_balance_warning(&table));
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),

@@ -36,6 +36,9 @@ pub enum Needs {
     CarBody,
     /// A track (not `track.model = "none"`).
     Track,
+    /// Wheels that carry vehicles (not moving forces, whose contact forces are their
+    /// axle loads by definition).
+    Vehicle,
 }
 
 impl Needs {
@@ -46,6 +49,7 @@ impl Needs {
             Needs::Bridge => case.layout.spans.is_empty(),
             Needs::CarBody => !case.has_car_body(),
             Needs::Track => !case.track.is_modelled(),
+            Needs::Vehicle => !case.has_car_body(),
         };
         if lacks { Err(self.missing()) } else { Ok(()) }
     }
@@ -59,6 +63,10 @@ impl Needs {
                 "the case's vehicles are moving forces (or run.vehicle_model = \"moving_forces\"), without a car body"
             }
             Needs::Track => "the case has no track (track.model = \"none\"): the loads act on the deck",
+            Needs::Vehicle => {
+                "the case's loads are moving forces (train.hslm, run.vehicle_model = \"moving_forces\"): their \
+                 contact forces are the axle loads, with no wheel to unload or lift"
+            }
         }
     }
 }
@@ -174,83 +182,93 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
     },
     PeakColumn {
         name: "contact_front_max_kn",
-        value: |p| p.contact_front().max / 1e3,
-        time: |p| p.contact_front().t_max_s,
+        value: |p| p.of_vehicles(p.contact_front().max / 1e3),
+        time: |p| p.of_vehicles(p.contact_front().t_max_s),
         label: "Contact force front wheel, max (kN)",
         axis: "Front wheel contact force, max (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: true,
         digits: 4,
     },
     PeakColumn {
         name: "contact_front_min_kn",
-        value: |p| p.contact_front().min / 1e3,
-        time: |p| p.contact_front().t_min_s,
+        value: |p| p.of_vehicles(p.contact_front().min / 1e3),
+        time: |p| p.of_vehicles(p.contact_front().t_min_s),
         label: "Contact force front wheel, min (kN)",
         axis: "Front wheel contact force, min (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: false,
         digits: 4,
     },
     PeakColumn {
         name: "contact_rear_max_kn",
-        value: |p| p.contact_rear().max / 1e3,
-        time: |p| p.contact_rear().t_max_s,
+        value: |p| p.of_vehicles(p.contact_rear().max / 1e3),
+        time: |p| p.of_vehicles(p.contact_rear().t_max_s),
         label: "Contact force rear wheel, max (kN)",
         axis: "Rear wheel contact force, max (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: false,
         digits: 4,
     },
     PeakColumn {
         name: "contact_rear_min_kn",
-        value: |p| p.contact_rear().min / 1e3,
-        time: |p| p.contact_rear().t_min_s,
+        value: |p| p.of_vehicles(p.contact_rear().min / 1e3),
+        time: |p| p.of_vehicles(p.contact_rear().t_min_s),
         label: "Contact force rear wheel, min (kN)",
         axis: "Rear wheel contact force, min (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: false,
         digits: 4,
     },
     PeakColumn {
         name: "unloading_ratio",
-        value: |p| p.unloading_ratio(),
-        time: |p| p.unloading_ratio_t_s(),
+        value: |p| p.of_vehicles(p.unloading_ratio()),
+        time: |p| p.of_vehicles(p.unloading_ratio_t_s()),
         label: "Unloading ratio, worst wheel",
         axis: "Unloading ratio ΔQ/Q₀",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: true,
         digits: 3,
     },
     PeakColumn {
         name: "contact_loss_s",
-        value: |p| p.contact_loss_s,
-        time: |p| p.first_contact_loss.map_or(f64::NAN, |l| l.t_s),
+        value: |p| p.of_vehicles(p.contact_loss_s),
+        time: |p| p.of_vehicles(p.first_contact_loss.map_or(f64::NAN, |l| l.t_s)),
         label: "Time with a wheel in tension (rigid contact) or off the rail (Hertz), whole run (s)",
         axis: "Time in tension or off the rail (s)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: false,
         digits: 3,
     },
     PeakColumn {
         name: "contact_impact_max_kn",
-        value: |p| p.contact_impact_max_n / 1e3,
-        time: |p| p.contact_impact_t_s,
+        value: |p| p.of_vehicles(p.contact_impact_max_n / 1e3),
+        time: |p| p.of_vehicles(p.contact_impact_t_s),
         label: "Largest contact force within 20 ms of a wheel landing on the rail (kN)",
         axis: "Landing impact force (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: true,
         digits: 4,
     },
     PeakColumn {
         name: "wheel_load_front_max_kn",
-        value: |p| p.wheel_load_front().max / 1e3,
-        time: |p| p.wheel_load_front().t_max_s,
+        value: |p| p.of_vehicles(p.wheel_load_front().max / 1e3),
+        time: |p| p.of_vehicles(p.wheel_load_front().t_max_s),
         label: "Wheel load front wheel (static + suspension), max (kN)",
         axis: "Front wheel load, max (kN)",
-        needs: Needs::Nothing,
+        needs: Needs::Vehicle,
         charted: false,
         digits: 4,
+    },
+    PeakColumn {
+        name: "energy_balance_error",
+        value: |p| p.energy_balance_error,
+        time: |p| p.energy_balance_error_t_s,
+        label: "Energy the solution created beyond its inputs, over the static strain energy (largest)",
+        axis: "Energy balance error (-)",
+        needs: Needs::Nothing,
+        charted: false,
+        digits: 3,
     },
 ];
 

@@ -60,7 +60,8 @@ pub struct CasePeaks {
     pub bridge_disp: Vec<Extremes>,
     pub bridge_acc: Vec<Extremes>,
     /// Bridge acceleration in the band of the EN 1990 A2 deck check, at each observation
-    /// point (see [`crate::signal`] and [`crate::solve::deck_band::acceleration_band`]).
+    /// point: of the bridge's modes up to the cut-off ([`crate::solve::deck_band::modal_band_weights`]),
+    /// or low-passed ([`crate::signal`], [`crate::solve::deck_band::acceleration_band`]).
     #[serde(default)]
     pub bridge_acc_en: Vec<Extremes>,
     /// Static deflection at each bridge observation point under the train's static
@@ -104,6 +105,18 @@ pub struct CasePeaks {
     pub window_start_s: f64,
     #[serde(default = "nan", with = "super::json_float")]
     pub window_end_s: f64,
+    /// The largest energy the solution created beyond what gravity, the moving contact
+    /// and the irregularities put in, over the train's static strain energy (see
+    /// `solve::simulation::energy`); NaN when not measured.
+    #[serde(default = "nan", with = "super::json_float")]
+    pub energy_balance_error: f64,
+    /// When it was reached (s): NaN where the balance never erred upwards.
+    #[serde(default = "nan", with = "super::json_float")]
+    pub energy_balance_error_t_s: f64,
+    /// The wheels are moving forces: their contact forces are their static loads, and the
+    /// contact columns are left empty.
+    #[serde(default)]
+    pub wheels_are_forces: bool,
 }
 
 /// How a row's `message` begins to say that a wheel went into tension under rigid
@@ -148,6 +161,11 @@ pub struct RecorderPlan {
     pub time_step_s: f64,
     /// The contact law lets go (the samples carry the wheels' compressions).
     pub contact_lets_go: bool,
+    /// The wheels are moving forces, not vehicles.
+    pub wheels_are_forces: bool,
+    /// The samples carry the modal EN-band acceleration ([`Sample::bridge_en`]): no
+    /// history is kept to filter.
+    pub modal_en_band: bool,
 }
 
 /// How long after a landing the contact force counts as the landing impact (s).
@@ -177,7 +195,16 @@ impl CasePeaks {
             contact_impact_t_s: f64::NAN,
             window_start_s: f64::NAN,
             window_end_s: f64::NAN,
+            energy_balance_error: f64::NAN,
+            energy_balance_error_t_s: f64::NAN,
+            wheels_are_forces: layout.wheels_are_forces,
         }
+    }
+
+    /// `value` for a train of vehicles; NaN (an empty cell) for moving forces, whose
+    /// contact forces are their axle loads by definition.
+    pub fn of_vehicles(&self, value: f64) -> f64 {
+        if self.wheels_are_forces { f64::NAN } else { value }
     }
 
     /// The extremes of several signals taken together.
@@ -315,6 +342,9 @@ pub struct Sample<'a> {
     pub rail: (f64, f64),
     /// (displacement, acceleration) at each bridge observation point.
     pub bridge: &'a [(f64, f64)],
+    /// The EN-band acceleration at each bridge observation point from the bridge's
+    /// modes (`observation.en_band = "modal"`); `None` when it is filtered at the end.
+    pub bridge_en: Option<&'a [f64]>,
     /// Static deflection at each bridge observation point under the static wheel loads.
     pub bridge_static: &'a [f64],
     /// Largest absolute rotation over the span ends (rad); 0 without spans.
@@ -369,17 +399,22 @@ impl PeakRecorder {
         self.contact_loss(s);
         let (from, to) = self.layout.window_front_m;
         let inside = s.front_wheel_m >= from && s.front_wheel_m <= to;
-        for (h, &(_, a)) in self.bridge_acc_ms2.iter_mut().zip(s.bridge) {
-            h.push(a);
+        if s.bridge_en.is_none() {
+            for (h, &(_, a)) in self.bridge_acc_ms2.iter_mut().zip(s.bridge) {
+                h.push(a);
+            }
+            self.in_window.push(inside);
+            self.times_s.push(s.t_s);
         }
-        self.in_window.push(inside);
-        self.times_s.push(s.t_s);
         if inside {
             if self.peaks.window_start_s.is_nan() {
                 self.peaks.window_start_s = s.t_s;
             }
             self.peaks.window_end_s = s.t_s;
             self.peaks.record(s);
+            for (e, &a) in self.peaks.bridge_acc_en.iter_mut().zip(s.bridge_en.unwrap_or(&[])) {
+                e.update(s.t_s, a);
+            }
         }
     }
 
@@ -456,6 +491,9 @@ impl PeakRecorder {
     /// The peaks, with the EN-band bridge acceleration filtered from the whole history
     /// and its extremes taken inside the window.
     pub fn finish(mut self) -> CasePeaks {
+        if self.layout.modal_en_band {
+            return self.peaks;
+        }
         for ((history, band), extremes) in
             self.bridge_acc_ms2.iter().zip(&self.layout.bridge_bands).zip(&mut self.peaks.bridge_acc_en)
         {
@@ -515,6 +553,8 @@ mod tests {
             bridge_bands: vec![],
             time_step_s: 1.0,
             contact_lets_go: false,
+            wheels_are_forces: false,
+            modal_en_band: false,
         })
     }
 
@@ -525,6 +565,7 @@ mod tests {
             car_body: &[],
             rail: (0.0, 0.0),
             bridge: &[],
+            bridge_en: None,
             bridge_static: &[],
             bearing_rotation_rad: 0.0,
             contact_n: contact,

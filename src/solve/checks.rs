@@ -45,8 +45,9 @@ impl std::fmt::Display for Warning {
             Warning::CoarseStepUndamped { advance_per_element } => write!(
                 f,
                 "the wheel advances {advance_per_element:.2} element lengths per time step (v dt / h > {}) with an \
-                 integrator without numerical damping: expect ringing in the mesh modes (rail accelerations); use \
-                 integrator damped_newmark or a smaller time step",
+                 integrator without numerical damping: expect ringing in the mesh modes (rail accelerations), and \
+                 with a vehicle on the rail an unstable solution (docs/stability.md); use integrator \
+                 generalized_alpha or damped_newmark, or a smaller time step",
                 COARSE_STEP_ADVANCE
             ),
             Warning::CoarseForFrequency { time_step_s, frequency_hz, period_error } => write!(

@@ -75,6 +75,18 @@ impl ContactLaw {
         }
     }
 
+    /// The energy stored at the compression `delta_m` (J), `∫₀^δ P dδ`: `⅖ δ P(δ)` for
+    /// Hertz, `½ k δ²` for the linear law, 0 off the rail.
+    pub fn potential_j(&self, delta_m: f64) -> f64 {
+        if delta_m <= 0.0 {
+            return 0.0;
+        }
+        match *self {
+            ContactLaw::Hertz { .. } => 0.4 * delta_m * self.force(delta_m),
+            ContactLaw::Linear { stiffness_n_per_m } => 0.5 * stiffness_n_per_m * delta_m * delta_m,
+        }
+    }
+
     /// The compression (m) that carries `p_n` >= 0.
     pub fn compression(&self, p_n: f64) -> f64 {
         match *self {

@@ -37,6 +37,37 @@ pub enum SolveError {
     SingularWheels { time_s: f64, step: usize, pivot: usize },
     #[error("the response became non-finite at t = {time_s} s")]
     NonFinite { time_s: f64 },
+    #[error(
+        "the solution diverged at t = {time_s:.4} s (front wheel at {front_wheel_m:.2} m): {} of the energy that \
+         passed through the system was made up by the solution, not put in by gravity, the moving contact and the \
+         irregularities (column energy_balance_error; integrator {integrator}, dt = {time_step_s} s); {}",
+        if energy_ratio.is_finite() { format!("{:.0} %", 100.0 * energy_ratio) } else { "an unbounded amount".to_string() },
+        advice_for(integrator)
+    )]
+    Diverged {
+        time_s: f64,
+        front_wheel_m: f64,
+        /// The energy created over the static strain energy (see `energy_balance_error`).
+        energy_ratio: f64,
+        integrator: &'static str,
+        time_step_s: f64,
+    },
+}
+
+/// What to change after a divergence under `integrator`.
+fn advice_for(integrator: &str) -> &'static str {
+    match integrator {
+        "average_acceleration" | "newmark" => {
+            "average acceleration adds no numerical damping, and the moving wheel-rail contact can make it \
+             unstable (docs/stability.md): use run.integrator = { scheme = \"generalized_alpha\" } or \
+             \"damped_newmark\""
+        }
+        "wilson_theta" => "halve run.time_step_s (or set run.max_advance_per_step = 0.25)",
+        _ => {
+            "the wheel advanced too far per step for the moving contact (docs/stability.md): set \
+             run.max_advance_per_step = 0.25 or halve run.time_step_s, or use scheme = \"wilson_theta\""
+        }
+    }
 }
 
 /// Either failure, for callers that build and run in one go.

@@ -18,5 +18,6 @@ pub mod wheel;
 pub use checks::{ValidCase, Warning, check};
 pub use error::{CaseError, SolveError};
 pub use simulation::{
-    BatchKey, PreparedCase, SimulationOptions, SimulationOutput, StaticState, simulate, simulate_batch, simulate_valid,
+    BatchKey, DIVERGENCE_RATIO, ENERGY_CHECK_EVERY_STEPS, ENERGY_WARNING_RATIO, PreparedCase, SimulationOptions,
+    SimulationOutput, StaticState, simulate, simulate_batch, simulate_valid,
 };

@@ -236,7 +236,7 @@ pub struct CaseFacts {
 }
 
 /// The [`Needs`] a model may lack, in the order of [`CaseFacts::lacks`].
-const NEEDS: [Needs; 3] = [Needs::Bridge, Needs::CarBody, Needs::Track];
+const NEEDS: [Needs; 4] = [Needs::Bridge, Needs::CarBody, Needs::Track, Needs::Vehicle];
 
 impl CaseFacts {
     /// The facts of a checked model.

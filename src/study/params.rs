@@ -9,7 +9,7 @@
 //! | `dip_depth_mm`, `dip_length_m`, `dip_centre_m` | number | the dip (default 1 mm, 1 m, deepest at the rail observation point; with a void, at the void's start, as in the paper) |
 //! | `void_start_m`, `void_length_m` | number | the void (default: from the rail observation point, 0.2 m) |
 //! | `void_layer` | `continuous`, `pads` | the layer the void removes (default continuous) |
-//! | `integrator` | `average_acceleration`, `damped_newmark`, `wilson_theta` | `run.integrator` (γ = 0.55, θ = 1.4) |
+//! | `integrator` | `average_acceleration`, `damped_newmark`, `wilson_theta`, `generalized_alpha` | `run.integrator` (γ = 0.55, θ = 1.4, ρ∞ = 0.8) |
 //!
 //! Any other name is the path of a numeric model parameter in the case, as in the
 //! base overrides: `vehicle.car_body_mass_kg`, `run.time_step_s`,
@@ -370,15 +370,17 @@ pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, Ap
 }
 
 /// An integrator by name: `average_acceleration`, `damped_newmark` (γ = 0.55),
-/// `wilson_theta` (θ = 1.4).
+/// `wilson_theta` (θ = 1.4), `generalized_alpha` (ρ∞ = 0.8).
 fn integrator(name: &str) -> Result<Integrator, String> {
     match name {
         "average_acceleration" => Ok(Integrator::AverageAcceleration),
         "damped_newmark" => Ok(Integrator::DampedNewmark { gamma: 0.55 }),
         "wilson_theta" => Ok(Integrator::WilsonTheta { theta: 1.4 }),
-        other => {
-            Err(format!("unknown integrator `{other}`, expected average_acceleration, damped_newmark or wilson_theta"))
-        }
+        "generalized_alpha" => Ok(Integrator::GeneralizedAlpha { rho_inf: crate::model::settings::DEFAULT_RHO_INF }),
+        other => Err(format!(
+            "unknown integrator `{other}`, expected average_acceleration, damped_newmark, wilson_theta or \
+             generalized_alpha"
+        )),
     }
 }
 

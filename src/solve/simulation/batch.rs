@@ -145,7 +145,12 @@ pub(super) fn time_loop_batch(
                 continue;
             }
             match c.finish_step(t, &mut states[b], &known[b], &mut next[b]) {
-                Ok(()) => observers[b].record(t, x_start + run.distance_at(t), &states[b], &states[b].wheel_load),
+                Ok(()) => {
+                    let front = x_start + run.distance_at(t);
+                    if let Err(e) = observers[b].record_step(t, front, &states[b], &states[b].wheel_load) {
+                        failed[b] = Some(e);
+                    }
+                }
                 Err(e) => failed[b] = Some(e),
             }
         }

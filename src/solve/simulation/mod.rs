@@ -10,6 +10,7 @@ use super::wheel::{WheelAtStep, WheelConstants};
 use crate::fe::{Layer, TrackBridge, hermite::shape_values};
 use crate::linalg::{PairProduct, SkylineLdlt};
 use crate::model::Case;
+use crate::model::observation::EnBand;
 use crate::multibody::RigidVehicle;
 use crate::response::{CasePeaks, Histories};
 use nalgebra::DMatrix;
@@ -95,6 +96,9 @@ pub struct PreparedCase<'a> {
     profile: super::track_profile::TrackProfile,
     /// The EN 1990 A2 deck-acceleration band of the beam under each bridge probe.
     bridge_bands: Arc<Vec<crate::signal::Band>>,
+    /// Under `observation.en_band = "modal"`: the weights `g` of each bridge probe,
+    /// `a_EN = g · q̈` ([`crate::solve::deck_band::modal_band_weights`]).
+    modal_en: Option<Arc<Vec<crate::solve::deck_band::DofWeights>>>,
     /// Distance between the train's first and last wheel (m).
     wheelbase_m: f64,
 }
@@ -111,12 +115,14 @@ pub fn simulate_valid(case: &ValidCase, options: &SimulationOptions) -> Result<S
 }
 
 mod batch;
+mod energy;
 mod load_path;
 mod observer;
 mod state;
 mod time_loop;
 
 pub use batch::{BatchKey, simulate_batch};
+pub use energy::{DIVERGENCE_RATIO, EVERY_STEPS as ENERGY_CHECK_EVERY_STEPS, WARNING_RATIO as ENERGY_WARNING_RATIO};
 
 use load_path::BeamPoint;
 use observer::Observer;
@@ -245,6 +251,19 @@ impl<'a> PreparedCase<'a> {
             Some(l) => l.bridge_bands.clone(),
             None => Arc::new(bridge_bands_of(case)),
         };
+        let modal_en = match (lead, case.observation.en_band) {
+            (_, EnBand::Lowpass) => None,
+            (Some(l), EnBand::Modal) => l.modal_en.clone(),
+            (None, EnBand::Modal) => Some(Arc::new(
+                case.bridge_points_m()
+                    .into_iter()
+                    .map(|x| {
+                        crate::solve::deck_band::modal_band_weights(case, &track.mesh, &track.dofs, x)
+                            .expect("validated bridge point")
+                    })
+                    .collect(),
+            )),
+        };
         Ok(Self {
             case,
             vehicle_mass: vehicle.mass_matrix(),
@@ -271,6 +290,7 @@ impl<'a> PreparedCase<'a> {
                 case.run.element_length_m,
             ),
             bridge_bands,
+            modal_en,
             wheelbase_m,
         })
     }

@@ -30,7 +30,7 @@ impl<'a> PreparedCase<'a> {
             } else {
                 self.contact_step(k, t, dt, &mut state, &mut scratch)?;
             }
-            observer.record(t, x_start + run.distance_at(t), &state, &state.wheel_load);
+            observer.record_step(t, x_start + run.distance_at(t), &state, &state.wheel_load)?;
         }
         let (peaks, histories) = observer.finish();
         Ok(SimulationOutput { peaks, histories, n_steps })
@@ -61,9 +61,36 @@ impl<'a> PreparedCase<'a> {
             self.convected_velocities(run.speed_m_per_s, &state.q, &mut state.qd);
             self.wheels_on_the_rail(x_start, run.speed_m_per_s, state);
             observer.record(0.0, x_start, state, &state.contact);
+            observer.start_energy(x_start, state, self.energy_reference_j(x_start, Some(&s0.track))?);
+        } else {
+            observer.start_energy(x_start, state, self.energy_reference_j(x_start, None)?);
         }
         state.wheel_load.copy_from_slice(&state.contact);
         Ok(())
+    }
+
+    /// The scale the energy balance is measured against (J): the train's static strain
+    /// energy where the run starts (`q_start`, when the static state there is known), or,
+    /// where that is zero (moving forces on a deck, starting on rigid ground), with the
+    /// front wheel at the middle of the first span.
+    fn energy_reference_j(&self, x_start: f64, q_start: Option<&[f64]>) -> Result<f64, SolveError> {
+        let at = |x: f64| -> Result<f64, SolveError> {
+            Ok(self.static_strain_energy_j(x, &self.static_equilibrium(x)?.track))
+        };
+        let start = match q_start {
+            Some(q) => self.static_strain_energy_j(x_start, q),
+            None => at(x_start)?,
+        };
+        if start > 0.0 {
+            return Ok(start);
+        }
+        match self.case.layout.spans.first() {
+            Some(_) => {
+                let (from, to) = self.case.layout.span_extent_m(0);
+                at(0.5 * (from + to))
+            }
+            None => Ok(start),
+        }
     }
 
     /// The solve time of the step that ends at `t`: Newmark solves at the end of the
@@ -87,8 +114,10 @@ impl<'a> PreparedCase<'a> {
                 .sum();
         }
         // A wheel on a contact law is a DOF of its own: the imposed acceleration of a
-        // wheel that follows the rail is not needed.
-        let imposed = self.contact_laws.is_none().then_some((t_solve, dt));
+        // wheel that follows the rail is not needed. It is taken when the inertia forces
+        // hold (for generalized-α not the solve time).
+        let t_inertia = t_solve - scheme.solve_offset_s(dt) + scheme.inertia_offset_s(dt);
+        let imposed = self.contact_laws.is_none().then_some((t_inertia, dt));
         self.wheels_at(x_start + run.distance_at(t_solve), imposed, wheels);
     }
 
