@@ -59,7 +59,7 @@ pub const DIVERGENCE_RATIO: f64 = 0.5;
 pub const WARNING_RATIO: f64 = 0.05;
 
 /// Steps between two evaluations of the energy.
-pub const EVERY_STEPS: usize = 16;
+pub const EVERY_STEPS: usize = 64;
 
 /// The kinematics of one wheel's contact point at one instant.
 #[derive(Debug, Clone, Copy, Default)]
@@ -71,38 +71,54 @@ struct WheelKinematics {
     slope: f64,
 }
 
-/// The nonzero entries of a symmetric matrix's lower triangle, for quadratic forms in
-/// one pass over what is there.
-struct SparseLower {
-    entries: Vec<(u32, u32, f64)>,
+/// A symmetric matrix's nonzeros by rows, the strict lower triangle doubled: a quadratic
+/// form in one pass over what is there.
+struct SparseSymmetric {
+    diagonal: Vec<f64>,
+    /// Row `i`'s entries left of the diagonal: `columns[starts[i]..starts[i + 1]]`.
+    starts: Vec<u32>,
+    columns: Vec<u32>,
+    doubled: Vec<f64>,
 }
 
-impl SparseLower {
+impl SparseSymmetric {
     fn of(a: &SkylineMatrix) -> Self {
         let p = a.profile();
-        let mut entries = vec![];
-        for i in 0..a.order() {
-            for j in p.first(i)..=i {
+        let n = a.order();
+        let (mut starts, mut columns, mut doubled) = (Vec::with_capacity(n + 1), vec![], vec![]);
+        let diagonal = (0..n).map(|i| a.get(i, i)).collect();
+        for i in 0..n {
+            starts.push(columns.len() as u32);
+            for j in p.first(i)..i {
                 let v = a.get(i, j);
                 if v != 0.0 {
-                    let v = if i == j { v } else { 2.0 * v };
-                    entries.push((i as u32, j as u32, v));
+                    columns.push(j as u32);
+                    doubled.push(2.0 * v);
                 }
             }
         }
-        Self { entries }
+        starts.push(columns.len() as u32);
+        Self { diagonal, starts, columns, doubled }
     }
 
-    /// `mᵀ A m` with `m = ½ (x + y)`.
-    fn mean_form(&self, x: &[f64], y: &[f64]) -> f64 {
-        let sum = |k: u32| x[k as usize] + y[k as usize];
-        0.25 * self.entries.iter().map(|&(i, j, v)| v * sum(i) * sum(j)).sum::<f64>()
+    /// `xᵀ A x`.
+    fn form(&self, x: &[f64]) -> f64 {
+        let mut sum = 0.0;
+        for (i, (&d, &xi)) in self.diagonal.iter().zip(x).enumerate() {
+            let (from, to) = (self.starts[i] as usize, self.starts[i + 1] as usize);
+            let off: f64 =
+                self.columns[from..to].iter().zip(&self.doubled[from..to]).map(|(&j, v)| v * x[j as usize]).sum();
+            sum += xi * (d * xi + off);
+        }
+        sum
     }
 }
 
 /// The running energy balance of one case.
 pub(super) struct EnergyBalance {
-    track_damping: SparseLower,
+    track_damping: SparseSymmetric,
+    /// Scratch: the step's mean track velocity.
+    mean_qd: Vec<f64>,
     /// The velocities at the end of the last step: track, bodies, wheels.
     last_qd: Vec<f64>,
     last_ud: Vec<f64>,
@@ -145,7 +161,8 @@ impl EnergyBalance {
     pub(super) fn new(p: &PreparedCase) -> Self {
         let n_w = p.wheels.len();
         Self {
-            track_damping: SparseLower::of(&p.track.damping),
+            track_damping: SparseSymmetric::of(&p.track.damping),
+            mean_qd: vec![0.0; p.track.dofs.len()],
             last_qd: vec![0.0; p.track.dofs.len()],
             last_ud: vec![0.0; p.vehicle.n_dofs()],
             last_wd: vec![0.0; n_w],
@@ -198,7 +215,10 @@ impl EnergyBalance {
     /// What the dampers took out over a step of `dt_s` that ended in `state` (J), at the
     /// step's mean velocities.
     fn dissipation_j(&mut self, p: &PreparedCase, state: &LoopState, dt_s: f64) -> f64 {
-        let track = self.track_damping.mean_form(&self.last_qd, &state.qd);
+        for (m, (a, b)) in self.mean_qd.iter_mut().zip(self.last_qd.iter().zip(&state.qd)) {
+            *m = 0.5 * (a + b);
+        }
+        let track = self.track_damping.form(&self.mean_qd);
         for (m, (a, b)) in self.mean_ud.iter_mut().zip(self.last_ud.iter().zip(&state.ud)) {
             *m = 0.5 * (a + b);
         }
