@@ -114,6 +114,7 @@ pub fn en1991_section(study: &Study, cases: &[StudyCase], table: &PeakTable) -> 
         );
     }
     s.push_str(&notes(first));
+    s.push_str(&damping_words(first));
     s.push_str(&integration(first));
     Some(s)
 }
@@ -223,6 +224,18 @@ fn notes(case: &Case) -> String {
          (6.4.5.2, carefully maintained track). The L/600 deflection limit of A2.4.4.2.3 applies to LM71 x Φ; the \
          HSLM deflection is shown against it for orientation. End rotations are the span-end rotations under the \
          trains alone (no temperature).\n"
+    )
+}
+
+/// The damping each mode of the EN band gets: Rayleigh damping matched to the stated
+/// ratio at n0 and at the cut-off, at most that ratio in between.
+fn damping_words(case: &Case) -> String {
+    let Some(modes) = crate::solve::deck_band::damping_in_band(case) else { return String::new() };
+    let list: Vec<String> = modes.iter().map(|(f, z)| format!("{} Hz: {:.3} %", sig(*f), 100.0 * z)).collect();
+    format!(
+        "\nDamping of the modes in the band (Rayleigh, matched to the stated ratio at n0 and at the cut-off, \
+         below it in between): {}.\n",
+        list.join(", ")
     )
 }
 

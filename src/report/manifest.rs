@@ -14,6 +14,10 @@ pub struct Manifest {
     pub bridge_n0_hz: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bridge_n3_hz: Option<f64>,
+    /// The bending modes of that beam up to the EN 1990 A2 cut-off, `[f Hz, damping
+    /// ratio]` each, when every case has the same beam and damping.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bridge_modes_in_band: Option<Vec<[f64; 2]>>,
     /// The study indices of the cases in this table (a run; a merge holds them all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub case_indices: Option<Vec<usize>>,
@@ -77,6 +81,7 @@ mod tests {
             bound_violations: 1,
             bridge_n0_hz: Some(4.6),
             bridge_n3_hz: Some(41.4),
+            bridge_modes_in_band: Some(vec![[4.6, 0.02], [18.4, 0.0125], [41.4, 0.02]]),
             case_indices: Some(vec![0, 2]),
             cases: 2,
             contact_loss_cases: 0,
@@ -120,6 +125,7 @@ mod tests {
         let m = Manifest {
             bridge_n0_hz: None,
             bridge_n3_hz: None,
+            bridge_modes_in_band: None,
             case_indices: None,
             merged_from: None,
             resumed_cases: None,

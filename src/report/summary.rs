@@ -19,6 +19,8 @@ pub struct SummaryHeader<'a> {
     pub peak_window: &'a str,
     /// How the cases start, in words.
     pub initial_state: &'a str,
+    /// How `bridge_acc_en_ms2` is taken, in words.
+    pub en_band: &'a str,
     /// `(I, N)` when the table is shard I of N of the study.
     pub shard: Option<(usize, usize)>,
 }
@@ -37,6 +39,23 @@ pub fn initial_state_words(cases: &[crate::study::StudyCase]) -> String {
         0 => format!("Each case starts {equilibrium}."),
         r if r == cases.len() => format!("Each case starts {at_rest}."),
         r => format!("{} cases start {equilibrium}; {r} start {at_rest}.", cases.len() - r),
+    }
+}
+
+/// How `bridge_acc_en_ms2` is taken in `cases`, in words.
+pub fn en_band_words(cases: &[crate::study::StudyCase]) -> String {
+    use crate::model::observation::EnBand;
+    let lowpass = cases.iter().filter(|c| c.facts.en_band == EnBand::Lowpass).count();
+    let modal = "the acceleration of the bridge beam's own bending modes up to the EN 1990 A2 cut-off (A2.4.4.2.1: \
+                 max(30 Hz, 1.5 n0, n3)), the deck's acceleration projected on each bare-deck mode in the band \
+                 (observation.en_band = \"modal\")";
+    let filtered = "the deck acceleration through a zero-phase low-pass, flat up to the EN 1990 A2 cut-off (A2.4.4.2.1: \
+                    max(30 Hz, 1.5 n0, n3)) and a raised-cosine roll-off to zero at the beam's next mode or 1.5 x the \
+                    cut-off (observation.en_band = \"lowpass\")";
+    match lowpass {
+        0 => format!("`bridge_acc_en_ms2` is {modal}."),
+        l if l == cases.len() => format!("`bridge_acc_en_ms2` is {filtered}."),
+        l => format!("`bridge_acc_en_ms2` is, in {} cases, {modal}; in {l}, {filtered}.", cases.len() - l),
     }
 }
 
@@ -125,13 +144,13 @@ fn header(head: &SummaryHeader, table: &PeakTable) -> String {
         s,
         "{n} cases, {} failed, in {:.1} s on {} threads. {} Peaks: displacement = largest downward value, \
          acceleration = largest absolute value. {} The time with a wheel in tension (`contact_loss_s`) is counted \
-         over the whole run. `bridge_acc_en_ms2` is the deck acceleration with the content above the EN 1990 A2 \
-         band removed (A2.4.4.2.1: max(30 Hz, 1.5 n0, n3), the mode at the cut-off kept; zero-phase).\n",
+         over the whole run. {}\n",
         table.failed_rows().len(),
         head.wall_s,
         head.threads,
         head.initial_state,
-        head.peak_window
+        head.peak_window,
+        head.en_band
     );
     s
 }

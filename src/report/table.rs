@@ -311,7 +311,7 @@ pub(super) fn parameter_columns(study: &Study, cases: &[StudyCase], grid: &CaseG
 /// between the cases (a span parameter on an axis); otherwise the manifest holds them.
 pub(super) fn frequency_columns(cases: &[StudyCase]) -> Vec<(String, ColumnData)> {
     let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
-    if f.windows(2).all(|w| w[0] == w[1]) {
+    if f.windows(2).all(|w| same_frequencies(w[0], w[1])) {
         return vec![];
     }
     vec![
@@ -327,7 +327,27 @@ pub const BRIDGE_N3: &str = "bridge_n3_hz";
 /// The bridge frequencies all `cases` share, if they share them.
 pub fn shared_bridge_frequencies(cases: &[StudyCase]) -> Option<crate::solve::deck_band::BridgeFrequencies> {
     let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
-    if f.windows(2).all(|w| w[0] == w[1]) { f.first().copied().flatten() } else { None }
+    if f.windows(2).all(|w| same_frequencies(w[0], w[1])) { f.first().copied().flatten() } else { None }
+}
+
+/// The modes of the EN band with their damping ratios ([`crate::solve::deck_band::damping_in_band`])
+/// when all `cases` share the beam and its damping.
+pub fn shared_modes_in_band(cases: &[StudyCase]) -> Option<Vec<(f64, f64)>> {
+    let f: Vec<_> = cases.iter().map(|c| c.facts.bridge_frequencies).collect();
+    if !f.windows(2).all(|w| w[0] == w[1]) {
+        return None;
+    }
+    crate::solve::deck_band::damping_in_band(cases.first()?.model().ok()?.case())
+}
+
+fn same_frequencies(
+    a: Option<crate::solve::deck_band::BridgeFrequencies>,
+    b: Option<crate::solve::deck_band::BridgeFrequencies>,
+) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => a.same_frequencies(&b),
+        (a, b) => a.is_none() && b.is_none(),
+    }
 }
 
 #[cfg(test)]

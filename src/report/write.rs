@@ -69,6 +69,7 @@ pub fn write_results(
     violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
+    let en_band = summary::en_band_words(cases);
     // Counted, and the first named: at a case limit where every case loses contact, the
     // names would be tens of MB.
     let mut lost_cases = cases.iter().filter(|c| lost.contains(&c.index));
@@ -84,6 +85,7 @@ pub fn write_results(
         threads: facts.threads,
         peak_window: &peak_window,
         initial_state: &initial_state,
+        en_band: &en_band,
         shard: facts.shard,
     };
     let labels = super::bounds::CaseLabels::of(&table, stats.as_ref());
@@ -122,6 +124,8 @@ pub fn write_results(
         bound_violations: violations.len(),
         bridge_n0_hz: frequencies.map(|f| f.n0_hz),
         bridge_n3_hz: frequencies.map(|f| f.n3_hz),
+        bridge_modes_in_band: super::table::shared_modes_in_band(cases)
+            .map(|m| m.into_iter().map(|(f, z)| [f, z]).collect()),
         case_indices: facts.merged_from.is_none().then(|| cases.iter().map(|c| c.index).collect()),
         cases: cases.len(),
         contact_loss_cases,

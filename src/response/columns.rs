@@ -264,7 +264,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         name: "energy_balance_error",
         value: |p| p.energy_balance_error,
         time: |p| p.energy_balance_error_t_s,
-        label: "Energy the solution created beyond its inputs, over the static strain energy (largest)",
+        label: "Share of the energy passing through the system that the solution made up (energy balance error, largest)",
         axis: "Energy balance error (-)",
         needs: Needs::Nothing,
         charted: false,

@@ -14,6 +14,15 @@ pub struct BridgeFrequencies {
     pub n3_hz: f64,
     /// The cut-off of the deck-acceleration check, max(30 Hz, 1.5 n0, n3).
     pub cut_off_hz: f64,
+    /// The beam's stated damping ratio.
+    pub damping_ratio: f64,
+}
+
+impl BridgeFrequencies {
+    /// The same frequencies (the damping aside).
+    pub fn same_frequencies(&self, other: &Self) -> bool {
+        (self.n0_hz, self.n3_hz, self.cut_off_hz) == (other.n0_hz, other.n3_hz, other.cut_off_hz)
+    }
 }
 
 /// The frequencies of the beam under `case`'s bridge point; `None` without spans.
@@ -21,8 +30,13 @@ pub fn bridge_frequencies_hz(case: &crate::model::Case) -> Option<BridgeFrequenc
     let x = case.bridge_point_m()?;
     let k = case.layout.span_at(x)?;
     let beam = case.layout.beams().into_iter().find(|b| b.contains(&k))?;
-    let f = beam_frequencies_hz(&case.layout.spans[beam]);
-    Some(BridgeFrequencies { n0_hz: f[0], n3_hz: f.get(2).copied().unwrap_or(f64::NAN), cut_off_hz: cut_off_hz(&f) })
+    let f = beam_frequencies_hz(&case.layout.spans[beam.clone()]);
+    Some(BridgeFrequencies {
+        n0_hz: f[0],
+        n3_hz: f.get(2).copied().unwrap_or(f64::NAN),
+        cut_off_hz: cut_off_hz(&f),
+        damping_ratio: case.layout.spans[beam.start].damping(),
+    })
 }
 
 /// Frequency (Hz) up to which EN 1990 A2, A2.4.4.2.1 asks for the deck acceleration of a
@@ -107,4 +121,24 @@ pub fn modal_band_weights(
         }
     }
     Some(g.into_iter().filter(|(_, v)| *v != 0.0).collect())
+}
+
+/// The bending modes of the beam under `case`'s bridge point up to the EN cut-off, each
+/// with the damping ratio the bridge's Rayleigh damping gives it: `(f_k Hz, ζ_k)`;
+/// `None` without spans.
+pub fn damping_in_band(case: &crate::model::Case) -> Option<Vec<(f64, f64)>> {
+    let layout = &case.layout;
+    let span = layout.span_at(case.bridge_point_m()?)?;
+    let beam = layout.beams().into_iter().find(|b| b.contains(&span))?;
+    let spans = &layout.spans[beam.clone()];
+    let frequencies = beam_frequencies_hz(spans);
+    let cut_off = cut_off_hz(&frequencies);
+    let rayleigh = crate::fe::rayleigh::RayleighDamping::beam(spans[0].damping(), spans);
+    Some(
+        frequencies
+            .iter()
+            .take_while(|&&f| f <= cut_off * (1.0 + 1e-9))
+            .map(|&f| (f, rayleigh.ratio_at(2.0 * std::f64::consts::PI * f)))
+            .collect(),
+    )
 }
