@@ -8,16 +8,16 @@ use serde::{Deserialize, Serialize};
 pub struct Manifest {
     /// Cases outside a bound, or whose bounded value is missing.
     pub bound_violations: usize,
+    /// The bending modes of the beam under the bridge point up to the EN 1990 A2 cut-off, `[f Hz, damping
+    /// ratio]` each, when every case has the same beam and damping.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bridge_modes_in_band: Option<Vec<[f64; 2]>>,
     /// The first and third bending frequencies of the beam under the bridge point (Hz),
     /// when every case has the same; else each row has them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bridge_n0_hz: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bridge_n3_hz: Option<f64>,
-    /// The bending modes of that beam up to the EN 1990 A2 cut-off, `[f Hz, damping
-    /// ratio]` each, when every case has the same beam and damping.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bridge_modes_in_band: Option<Vec<[f64; 2]>>,
     /// The study indices of the cases in this table (a run; a merge holds them all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub case_indices: Option<Vec<usize>>,
@@ -116,7 +116,7 @@ mod tests {
         let keys: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("  \"")?.split('"').next()).collect();
         let mut sorted = keys.clone();
         sorted.sort();
-        assert_eq!(keys.len(), 21, "{text}");
+        assert_eq!(keys.len(), 22, "{text}");
         assert_eq!(keys, sorted);
     }
 
