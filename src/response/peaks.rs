@@ -105,9 +105,9 @@ pub struct CasePeaks {
     pub window_start_s: f64,
     #[serde(default = "nan", with = "super::json_float")]
     pub window_end_s: f64,
-    /// The largest energy the solution created beyond what gravity, the moving contact
-    /// and the irregularities put in, over the train's static strain energy (see
-    /// `solve::simulation::energy`); NaN when not measured.
+    /// The largest share of the energy passing through the system that the solution made
+    /// up beyond what gravity, the moving contact and the irregularities put in and the
+    /// dampers took out (see `solve::simulation::energy`); NaN when not measured.
     #[serde(default = "nan", with = "super::json_float")]
     pub energy_balance_error: f64,
     /// When it was reached (s): NaN where the balance never erred upwards.

@@ -47,7 +47,8 @@ pub enum SolveError {
     Diverged {
         time_s: f64,
         front_wheel_m: f64,
-        /// The energy created over the static strain energy (see `energy_balance_error`).
+        /// The share of the energy passing through the system that the solution made up
+        /// (the column `energy_balance_error`).
         energy_ratio: f64,
         integrator: &'static str,
         time_step_s: f64,

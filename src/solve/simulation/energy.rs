@@ -150,7 +150,8 @@ pub(super) struct EnergyBalance {
     started: bool,
 }
 
-/// The energy created was too much: at `time_s`, `ratio` times the static strain energy.
+/// The energy created was too much: at `time_s`, the share `ratio` of the energy passing
+/// through the system.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Diverged {
     pub(super) time_s: f64,
@@ -306,8 +307,9 @@ impl EnergyBalance {
         Ok(())
     }
 
-    /// The largest energy created over the run, relative to the static strain energy;
-    /// NaN when the case has none (no load on anything that deflects).
+    /// The largest share of the energy passing through the system that the run made up
+    /// (the module docs); NaN when the case has no static strain energy (no load on
+    /// anything that deflects).
     pub(super) fn worst_ratio(&self) -> f64 {
         if self.reference_j > 0.0 { self.worst_ratio } else { f64::NAN }
     }
