@@ -2,7 +2,6 @@
 
 use super::{load, report_verdict, study_warnings};
 use crate::cli::VerdictArgs;
-use crate::report::table::STATUS_OK;
 use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::{bounds::check_bounds, parquet::read_parquet};
 use anyhow::Result;
@@ -32,17 +31,11 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let same_study = fingerprint.is_some_and(|f| *f == crate::study::fingerprint::study_fingerprint(&study));
     let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
     // Tension under rigid contact, as the rows say it (a run warns of it the same way).
-    let status = table.texts("status").unwrap_or(&[]);
-    let lost: Vec<usize> = table
-        .texts("message")
-        .unwrap_or(&[])
-        .iter()
-        .enumerate()
-        .filter(|(i, m)| {
-            status.get(*i).is_some_and(|s| s.as_deref() == Some(STATUS_OK))
-                && m.as_deref().is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
+    let lost: Vec<usize> = (0..table.n_rows())
+        .filter(|&r| {
+            table.status(r) == Some(crate::response::schema::Status::Ok)
+                && table.message(r).is_some_and(|m| m.contains(crate::response::RIGID_CONTACT_LOSS))
         })
-        .map(|(i, _)| i)
         .collect();
     let first_lost = lost.first().map(|&r| table.case_label(r));
     warnings.extend(crate::report::warnings::contact_loss_warning(lost.len(), first_lost));

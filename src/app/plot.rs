@@ -21,14 +21,14 @@ pub(super) struct PlotArgs {
 /// The parameter columns of a peaks table: between `case` and the first peak column,
 /// without the bridge frequencies.
 fn parameter_columns(table: &crate::report::table::PeakTable) -> Vec<String> {
-    use crate::response::columns::PEAK_COLUMNS;
+    use crate::response::schema::{Column, Fixed};
     let mut out = vec![];
-    for (name, _) in table.columns.iter().skip_while(|(n, _)| n != "case").skip(1) {
-        if PEAK_COLUMNS.iter().any(|c| c.name == name) {
-            break;
-        }
-        if name != crate::report::table::BRIDGE_N0 && name != crate::report::table::BRIDGE_N3 {
-            out.push(name.clone());
+    let case = Fixed::Case.name();
+    for (name, _) in table.columns.iter().skip_while(|(n, _)| n != case).skip(1) {
+        match Column::parse(name) {
+            Column::Peak(_) => break,
+            Column::Param(name) => out.push(name),
+            _ => {}
         }
     }
     out

@@ -5,7 +5,7 @@
 //! that cannot be made has not been passed. A table without rows fails every bound.
 //! Failed rows are not checked here: they fail the run on their own (exit 1).
 
-use super::table::{ColumnData, Interner, PeakTable, STATUS_OK, Text};
+use super::table::{ColumnData, Interner, PeakTable, Text};
 use crate::study::Bound;
 
 /// How one case is outside one bound.
@@ -127,7 +127,6 @@ pub fn check_statistic_bounds(stats: Option<&PeakTable>, bounds: &[Bound]) -> Ve
 /// Every violation, case by case in table order, bounds in file order. Bounds on a
 /// statistic are not checked here (see [`check_statistic_bounds`]).
 pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
-    let status = table.texts("status");
     let mut out = vec![];
     // Each bound's column and clause once, shared by its violations.
     let texts: Vec<(Text, Option<Text>)> =
@@ -147,8 +146,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
     }
     let mut whys = Interner::default();
     for row in 0..table.n_rows() {
-        let ran = status.is_none_or(|s| s[row].as_deref() == Some(STATUS_OK));
-        if !ran {
+        if !table.ran(row) {
             continue;
         }
         for (k, b) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
@@ -200,6 +198,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
 mod tests {
     use super::*;
     use crate::report::table::Numbers;
+    use crate::response::schema::Status;
 
     /// A table of `n` cases, each with `bridge_disp_mm` = its row number, the last one
     /// empty.
@@ -210,7 +209,7 @@ mod tests {
             columns: vec![
                 ("case".into(), ColumnData::Text(names)),
                 ("bridge_disp_mm".into(), ColumnData::Number(disp)),
-                ("status".into(), ColumnData::Text(vec![Some(STATUS_OK.into()); n])),
+                ("status".into(), ColumnData::Text(vec![Some(Status::Ok.as_str().into()); n])),
             ],
         }
     }

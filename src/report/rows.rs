@@ -13,25 +13,16 @@
 
 use super::number::round_time_s;
 use super::spill::{RowAt, RowSpill};
-use super::table::{
-    ColumnData, Interner, Numbers, PeakTable, STATUS_FAILED, STATUS_OK, Text, WINDOW_END, WINDOW_START,
-};
-use crate::response::columns::PEAK_COLUMNS;
-use crate::response::{CaseOutcome, CasePeaks, Extremes};
+use super::table::{ColumnData, Interner, Numbers, PeakTable, Text};
+use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, POINT_SIGNALS, Status, VEHICLE_SIGNALS};
+use crate::response::{CaseOutcome, CasePeaks};
 use crate::study::{Study, StudyCase};
 use std::collections::{HashMap, HashSet};
 
-/// Numbers per extra bridge point: displacement (mm), acceleration and EN-band
-/// acceleration (m/s²).
-const PER_POINT: usize = 3;
-/// The columns of extra bridge point `k`, one per number of [`PER_POINT`].
-const POINT_COLUMNS: [&str; PER_POINT] = ["disp_mm", "acc_ms2", "acc_en_ms2"];
-/// Numbers per vehicle: car body displacement (mm) and acceleration (m/s²), largest and
-/// smallest contact force over its wheels (kN).
-const PER_VEHICLE: usize = 4;
-/// The columns of vehicle `k`, one per number of [`PER_VEHICLE`].
-const VEHICLE_COLUMNS: [&str; PER_VEHICLE] =
-    ["car_body_disp_mm", "car_body_acc_ms2", "contact_max_kn", "contact_min_kn"];
+/// Numbers per extra bridge point, one per [`POINT_SIGNALS`].
+const PER_POINT: usize = POINT_SIGNALS.len();
+/// Numbers per vehicle, one per [`VEHICLE_SIGNALS`].
+const PER_VEHICLE: usize = VEHICLE_SIGNALS.len();
 
 /// One number of a row ([`RowNumbers`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -42,9 +33,9 @@ enum Cell {
     PeakTime(usize),
     /// The peak window's start (0) or end (1), s.
     Window(usize),
-    /// Number `j` of [`POINT_COLUMNS`] of extra bridge point `k` (from 1).
+    /// Signal `j` of [`POINT_SIGNALS`] of extra bridge point `k` (from 1).
     Point(usize, usize),
-    /// Number `j` of [`VEHICLE_COLUMNS`] of vehicle `k`.
+    /// Signal `j` of [`VEHICLE_SIGNALS`] of vehicle `k`.
     Vehicle(usize, usize),
 }
 
@@ -76,23 +67,10 @@ impl RowNumbers {
         numbers.extend(PEAK_COLUMNS.iter().map(|c| time((c.time)(p))));
         numbers.extend([time(p.window_start_s), time(p.window_end_s)]);
         for k in 1..p.bridge_disp.len() {
-            numbers.extend([
-                or_nan(p.bridge_disp.get(k).map(|e| e.max * 1e3)),
-                or_nan(p.bridge_acc.get(k).map(|e| e.abs_max().0)),
-                or_nan(p.bridge_acc_en.get(k).map(|e| e.abs_max().0)),
-            ]);
+            numbers.extend(POINT_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
         }
         for k in 0..p.front_wheels.len() {
-            let wheels = || -> Option<&[Extremes]> {
-                let (a, b) = (*p.front_wheels.get(k)?, *p.rear_wheels.get(k)?);
-                p.contact.get(a..=b)
-            };
-            numbers.extend([
-                or_nan(p.car_body_disp.get(k).map(|e| e.max * 1e3)),
-                or_nan(p.car_body_acc.get(k).map(|e| e.abs_max().0)),
-                or_nan(wheels().map(|w| w.iter().map(|e| e.max).fold(f64::NEG_INFINITY, f64::max) / 1e3)),
-                or_nan(wheels().map(|w| w.iter().map(|e| e.min).fold(f64::INFINITY, f64::min) / 1e3)),
-            ]);
+            numbers.extend(VEHICLE_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
         }
         Self { numbers: numbers.into_boxed_slice(), n_points: p.bridge_disp.len(), n_vehicles: p.front_wheels.len() }
     }
@@ -356,16 +334,16 @@ impl TableRows {
                 let mut texts: Vec<String> = note.as_deref().map(str::to_string).into_iter().collect();
                 texts
                     .extend(case.facts.warnings.iter().map(|w| w.to_string()).filter(|w| !self.study_wide.contains(w)));
-                (STATUS_OK, texts.join("; "))
+                (Status::Ok, texts.join("; "))
             }
-            Err(error) => (STATUS_FAILED, error.to_string()),
+            Err(error) => (Status::Failed, error.to_string()),
         };
         SpilledRow::encode(&row.numbers, &message, &mut self.scratch);
         self.spilled[r] = Some(self.spill.push(&self.scratch));
-        self.status[r] = Some(self.texts.text(status));
+        self.status[r] = Some(self.texts.text(status.as_str()));
         // Only a failed row's message is read by the report (at the case limit the others,
         // a contact-loss note and the case's warnings each, are tens of MB).
-        self.message[r] = (status == STATUS_FAILED).then(|| self.texts.text(&message));
+        self.message[r] = (status == Status::Failed).then(|| self.texts.text(&message));
         self.contact_lost[r] = row.contact_lost;
         self.solve_s[r] = row.solve_s;
     }
@@ -375,34 +353,37 @@ impl TableRows {
     /// (then one set per extra bridge point and per vehicle of a train), `status`,
     /// `message`, the peak times. A case never filled is a failed row, "not run".
     pub fn finish(self, study: &Study, cases: &[StudyCase]) -> FilledTable {
-        enum Column {
+        /// Where a column of the table is while it is made.
+        enum Made {
             Held(ColumnData),
             Spilled(Spilled),
         }
+        use Made::Held;
         // The cases' grid points, from which the case and parameter columns are made.
         let grid = crate::study::CaseGrid::of(cases);
-        let mut columns: Vec<(String, Column)> = vec![
-            ("case_index".into(), Column::Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
-            ("case".into(), Column::Held(ColumnData::Names(crate::study::CaseNames::of(&grid)))),
+        let mut columns: Vec<(String, Made)> = vec![
+            (Fixed::CaseIndex.name().into(), Held(ColumnData::Index(cases.iter().map(|c| c.index as u64).collect()))),
+            (Fixed::Case.name().into(), Held(ColumnData::Names(crate::study::CaseNames::of(&grid)))),
         ];
-        let held = |(name, data): (String, ColumnData)| (name, Column::Held(data));
+        let held = |(name, data): (String, ColumnData)| (name, Held(data));
         columns.extend(super::table::parameter_columns(study, cases, &grid).into_iter().map(held));
         columns.extend(super::table::frequency_columns(cases).into_iter().map(held));
         let mut peaks = self.peaks.into_iter();
         for col in PEAK_COLUMNS {
-            columns.push((col.name.into(), Column::Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
+            columns.push((col.name.into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
         }
-        for k in 1..=self.extra_points {
-            for (j, suffix) in POINT_COLUMNS.iter().enumerate() {
-                columns.push((format!("bridge_p{k}_{suffix}"), Column::Spilled(Spilled::Number(Cell::Point(k, j)))));
+        for point in 1..=self.extra_points {
+            for (j, signal) in POINT_SIGNALS.iter().enumerate() {
+                let name = Column::Point { point, signal }.name().into_owned();
+                columns.push((name, Made::Spilled(Spilled::Number(Cell::Point(point, j)))));
             }
         }
         // Per vehicle of a train of more than one.
         if self.vehicles > 1 {
-            for k in 0..self.vehicles {
-                for (j, suffix) in VEHICLE_COLUMNS.iter().enumerate() {
-                    columns
-                        .push((format!("vehicle{k}_{suffix}"), Column::Spilled(Spilled::Number(Cell::Vehicle(k, j)))));
+            for vehicle in 0..self.vehicles {
+                for (j, signal) in VEHICLE_SIGNALS.iter().enumerate() {
+                    let name = Column::Vehicle { vehicle, signal }.name().into_owned();
+                    columns.push((name, Made::Spilled(Spilled::Number(Cell::Vehicle(vehicle, j)))));
                 }
             }
         }
@@ -414,33 +395,34 @@ impl TableRows {
             .zip(self.message)
             .map(|(s, m)| match s {
                 Some(s) => (Some(s), m),
-                None => (not_run(None, STATUS_FAILED), not_run(None, NOT_RUN)),
+                None => (not_run(None, Status::Failed.as_str()), not_run(None, NOT_RUN)),
             })
             .unzip();
-        columns.push(("status".into(), Column::Held(ColumnData::Text(status))));
+        columns.push((Fixed::Status.name().into(), Held(ColumnData::Text(status))));
         // The report's table keeps the failed rows' messages; the files have every one.
         let mut report_messages = Some(ColumnData::Text(failed));
-        columns.push(("message".into(), Column::Spilled(Spilled::Message)));
+        columns.push((Fixed::Message.name().into(), Made::Spilled(Spilled::Message)));
         // Times to the resolution of each case's time step, without float noise.
         for (k, col) in PEAK_COLUMNS.iter().enumerate() {
-            columns.push((format!("{}_t_s", col.name), Column::Spilled(Spilled::Number(Cell::PeakTime(k)))));
+            columns
+                .push((Column::PeakTime(col).name().into_owned(), Made::Spilled(Spilled::Number(Cell::PeakTime(k)))));
         }
-        for name in [WINDOW_START, WINDOW_END] {
-            columns.push((name.into(), Column::Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
+        for fixed in [Fixed::WindowStart, Fixed::WindowEnd] {
+            columns.push((fixed.name().into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
         }
         let mut report = vec![];
         let columns = columns
             .into_iter()
             .map(|(name, column)| match column {
-                Column::Held(data) => {
+                Held(data) => {
                     report.push((name.clone(), data));
                     (name, Source::Report(report.len() - 1))
                 }
-                Column::Spilled(Spilled::Message) => {
+                Made::Spilled(Spilled::Message) => {
                     report.push((name.clone(), report_messages.take().unwrap_or(ColumnData::Text(vec![]))));
                     (name, Source::Spilled(Spilled::Message))
                 }
-                Column::Spilled(spilled) => (name, Source::Spilled(spilled)),
+                Made::Spilled(spilled) => (name, Source::Spilled(spilled)),
             })
             .collect();
         let contact_lost =

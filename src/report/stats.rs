@@ -8,7 +8,7 @@
 //! Statist. 12 (1941) 91-96): with 59 samples the sample maximum, empty below 59.
 
 use super::table::{ColumnData, PeakTable};
-use crate::response::columns::PEAK_COLUMNS;
+use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, Statistic, Status};
 
 /// The column of the sample number.
 pub const SAMPLE: &str = "sample";
@@ -16,16 +16,13 @@ pub const SAMPLE: &str = "sample";
 /// `stats.parquet`, `stats.csv`.
 pub const STATS_STEM: &str = "stats";
 
-/// The columns the summary shows the statistics of.
-const SUMMARY_COLUMNS: [&str; 4] = ["car_body_acc_ms2", "bridge_acc_en_ms2", "bridge_disp_mm", "unloading_ratio"];
-
 /// The statistics table laid out for the charts: every row twice, once with each peak
 /// column holding its `mean` and once its `p95`, told apart by a parameter column
 /// `statistic`; and the parameters to chart against (the study's, without `sample`, with
 /// `statistic`). Charted like a study's own table, each group then draws a mean line and
 /// a p95 line.
 pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<String>) {
-    const SHOWN: [&str; 2] = ["mean", "p95"];
+    const SHOWN: [Statistic; 2] = [Statistic::Mean, Statistic::P95];
     let n = stats.n_rows();
     let mut columns: Vec<(String, ColumnData)> = vec![];
     let twice = |data: &ColumnData| match data {
@@ -38,18 +35,20 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
         }
     };
     let mut params: Vec<String> = parameters.iter().filter(|p| *p != SAMPLE).cloned().collect();
-    for p in params.iter().chain(["case".to_string()].iter()) {
+    for p in params.iter().chain([Fixed::Case.name().to_string()].iter()) {
         if let Some(c) = stats.column(p) {
             columns.push((p.clone(), twice(c)));
         }
     }
     columns.push((
         "statistic".into(),
-        ColumnData::Text(SHOWN.iter().flat_map(|&s| std::iter::repeat_n(Some(s.into()), n)).collect()),
+        ColumnData::Text(SHOWN.iter().flat_map(|&s| std::iter::repeat_n(Some(s.name().into()), n)).collect()),
     ));
     for col in PEAK_COLUMNS {
-        let parts: Vec<&super::table::Numbers> =
-            SHOWN.iter().filter_map(|s| stats.numbers(&format!("{}_{s}", col.name))).collect();
+        let parts: Vec<&super::table::Numbers> = SHOWN
+            .iter()
+            .filter_map(|&statistic| stats.numbers_of(&Column::Statistic { peak: col, statistic }))
+            .collect();
         if parts.len() == SHOWN.len() {
             columns.push((col.name.to_string(), ColumnData::Number(parts.iter().flat_map(|p| p.iter()).collect())));
         }
@@ -68,10 +67,14 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
          (`stats.parquet`, `stats.csv` hold every column): mean / p95 / the one-sided 95 % upper bound of p95 \
          from the order statistics (Wilks; the sample maximum with 59 samples, `-` with fewer).\n\n",
     );
-    let shown: Vec<&str> = SUMMARY_COLUMNS
+    let shown: Vec<&str> = PEAK_COLUMNS
         .iter()
-        .copied()
-        .filter(|c| stats.numbers(&format!("{c}_mean")).is_some_and(|v| v.iter().any(|x| x.is_some())))
+        .filter(|c| c.sample_summary)
+        .filter(|&peak| {
+            let mean = Column::Statistic { peak, statistic: Statistic::Mean };
+            stats.numbers_of(&mean).is_some_and(|v| v.iter().any(|x| x.is_some()))
+        })
+        .map(|c| c.name)
         .collect();
     let head: Vec<String> = others
         .iter()
@@ -82,7 +85,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
     let _ = writeln!(s, "| {} |", head.join(" | "));
     let _ = writeln!(s, "|{}", "---|".repeat(head.len()));
     let fmt = |v: Option<f64>| super::summary::fmt(v, 4);
-    let n = match stats.column("n") {
+    let n = match stats.get(&Column::Fixed(Fixed::SampleCount)) {
         Some(ColumnData::Index(v)) => v.clone(),
         _ => vec![],
     };
@@ -97,8 +100,13 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
             .collect();
         cells.push(n.get(r).map_or(String::new(), |n| n.to_string()));
         for c in &shown {
-            let get = |stat: &str| stats.numbers(&format!("{c}_{stat}")).and_then(|v| v.get(r));
-            cells.push(format!("{} / {} / {}", fmt(get("mean")), fmt(get("p95")), fmt(get("p95_upper95"))));
+            let get = |stat: Statistic| stats.numbers(&format!("{c}_{}", stat.name())).and_then(|v| v.get(r));
+            cells.push(format!(
+                "{} / {} / {}",
+                fmt(get(Statistic::Mean)),
+                fmt(get(Statistic::P95)),
+                fmt(get(Statistic::P95Upper95))
+            ));
         }
         let _ = writeln!(s, "| {} |", cells.join(" | "));
     }
@@ -118,8 +126,6 @@ pub struct Statistics {
     /// `None` when `n` is too small for the bound (n < 59).
     pub p95_upper95: Option<f64>,
 }
-
-pub use crate::study::file::STATISTICS;
 
 impl Statistics {
     /// Of the finite values of `x`; `None` if there are none.
@@ -144,16 +150,15 @@ impl Statistics {
         })
     }
 
-    pub fn get(&self, name: &str) -> Option<f64> {
-        match name {
-            "mean" => Some(self.mean),
-            "std" => Some(self.std),
-            "min" => Some(self.min),
-            "max" => Some(self.max),
-            "p50" => Some(self.p50),
-            "p95" => Some(self.p95),
-            "p95_upper95" => self.p95_upper95,
-            _ => None,
+    pub fn get(&self, statistic: Statistic) -> Option<f64> {
+        match statistic {
+            Statistic::Mean => Some(self.mean),
+            Statistic::Std => Some(self.std),
+            Statistic::Min => Some(self.min),
+            Statistic::Max => Some(self.max),
+            Statistic::P50 => Some(self.p50),
+            Statistic::P95 => Some(self.p95),
+            Statistic::P95Upper95 => self.p95_upper95,
         }
     }
 }
@@ -190,12 +195,11 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
     let key = |r: usize| -> Vec<String> {
         others.iter().map(|p| table.column(p).and_then(|c| c.label(r)).unwrap_or_default()).collect()
     };
-    let ok = table.texts("status").unwrap_or(&[]);
     let mut groups: Vec<(Vec<String>, Vec<usize>)> = vec![];
     // Each group found through a map, not a scan: a study has up to 100,000 rows.
     let mut group_of: std::collections::HashMap<Vec<String>, usize> = Default::default();
     for r in 0..table.n_rows() {
-        if ok.get(r).and_then(|s| s.as_deref()) != Some(super::table::STATUS_OK) {
+        if table.status(r) != Some(Status::Ok) {
             continue;
         }
         let k = key(r);
@@ -212,7 +216,7 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
         .iter()
         .map(|(k, _)| Some(others.iter().zip(k).map(|(p, v)| format!("{p}={v}")).collect::<Vec<_>>().join(", ").into()))
         .collect();
-    let mut columns: Vec<(String, ColumnData)> = vec![("case".into(), ColumnData::Text(labels))];
+    let mut columns: Vec<(String, ColumnData)> = vec![(Fixed::Case.name().into(), ColumnData::Text(labels))];
     for p in &others {
         let data = match table.column(p).map(ColumnData::materialized).as_deref() {
             Some(ColumnData::Number(v)) => ColumnData::Number(groups.iter().map(|(_, rows)| v.get(rows[0])).collect()),
@@ -221,7 +225,10 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
         };
         columns.push((p.to_string(), data));
     }
-    columns.push(("n".into(), ColumnData::Index(groups.iter().map(|(_, rows)| rows.len() as u64).collect())));
+    columns.push((
+        Fixed::SampleCount.name().into(),
+        ColumnData::Index(groups.iter().map(|(_, rows)| rows.len() as u64).collect()),
+    ));
     for col in PEAK_COLUMNS {
         let Some(values) = table.numbers(col.name) else { continue };
         let stats: Vec<Option<Statistics>> = groups
@@ -230,9 +237,9 @@ pub fn statistics_table(table: &PeakTable, parameters: &[String]) -> Option<Peak
                 Statistics::of(&rows.iter().map(|&r| values.get(r).unwrap_or(f64::NAN)).collect::<Vec<_>>())
             })
             .collect();
-        for s in STATISTICS {
-            let data = stats.iter().map(|st| st.and_then(|st| st.get(s))).collect();
-            columns.push((format!("{}_{s}", col.name), ColumnData::Number(data)));
+        for statistic in Statistic::ALL {
+            let data = stats.iter().map(|st| st.and_then(|st| st.get(statistic))).collect();
+            columns.push((Column::Statistic { peak: col, statistic }.name().into_owned(), ColumnData::Number(data)));
         }
     }
     Some(PeakTable { columns })

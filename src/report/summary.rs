@@ -1,8 +1,8 @@
 //! `summary.md`: the Table-1 layout for a few cases, extremes for many, and the bounds.
 
 use super::bounds::{CaseLabels, Violation};
-use super::table::{PeakTable, WINDOW_END, WINDOW_START};
-use crate::response::columns::PEAK_COLUMNS;
+use super::table::PeakTable;
+use crate::response::schema::{Column, Fixed, PEAK_COLUMNS};
 use crate::study::Bound;
 use std::fmt::Write;
 
@@ -115,11 +115,9 @@ pub fn summary_markdown(
     }
     let failed = table.failed_rows();
     if !failed.is_empty() {
-        let msgs = table.texts("message").unwrap_or(&[]);
         let _ = writeln!(s, "\n## Failed cases\n");
         for &i in &failed {
-            let _ =
-                writeln!(s, "- case {}: {}", table.case_label(i), msgs.get(i).cloned().flatten().unwrap_or_default());
+            let _ = writeln!(s, "- case {}: {}", table.case_label(i), table.message(i).unwrap_or_default());
         }
     }
     s
@@ -167,8 +165,8 @@ fn case_columns(table: &PeakTable) -> String {
         let _ = writeln!(s, "| {} | {} |", col.label, cells.join(" | "));
     }
     let (from, to) = (
-        table.numbers(WINDOW_START).unwrap_or(&super::table::NO_NUMBERS),
-        table.numbers(WINDOW_END).unwrap_or(&super::table::NO_NUMBERS),
+        table.numbers(Fixed::WindowStart.name()).unwrap_or(&super::table::NO_NUMBERS),
+        table.numbers(Fixed::WindowEnd.name()).unwrap_or(&super::table::NO_NUMBERS),
     );
     let cells: Vec<String> = (0..n)
         .map(|i| match (from.get(i), to.get(i)) {
@@ -245,7 +243,7 @@ fn describe(table: &PeakTable, i: usize) -> String {
     let mut parts = vec![];
     // The parameter columns sit between `case` and the first peak column.
     for (name, _) in table.columns.iter().skip(2) {
-        if PEAK_COLUMNS.iter().any(|c| c.name == name) {
+        if matches!(Column::parse(name), Column::Peak(_)) {
             break;
         }
         let v = match table.column(name) {
@@ -282,7 +280,7 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
     let _ = writeln!(s, "| response | {} |", head.join(" | "));
     let _ = writeln!(s, "|---|{}", "---|---|---|".repeat(rows.len()));
     for (k, name) in PAPER_TABLE1_COLUMNS.iter().enumerate() {
-        let col = PEAK_COLUMNS.iter().find(|c| c.name == *name);
+        let col = crate::response::schema::peak_column(name);
         let (label, digits) = col.map_or((*name, 4), |c| (c.label, c.digits));
         let values = table.numbers(name).unwrap_or(&super::table::NO_NUMBERS);
         let cells: Vec<String> = rows

@@ -4,6 +4,7 @@
 //! Kept as plain columns here; [`super::parquet`] alone turns it into files.
 
 use crate::response::CaseOutcome;
+use crate::response::schema::{Column, Fixed, Status};
 use crate::study::{AxisValue, CaseGrid, CaseNames, CaseValues, Param, Study, StudyCase};
 use std::borrow::Cow;
 
@@ -181,15 +182,6 @@ pub struct PeakTable {
     pub columns: Vec<(String, ColumnData)>,
 }
 
-/// Columns of the table holding each case's peak window (s).
-pub const WINDOW_START: &str = "peak_window_start_s";
-pub const WINDOW_END: &str = "peak_window_end_s";
-
-/// Status of a case that ran.
-pub const STATUS_OK: &str = "ok";
-/// Status of a case that failed; its peaks are empty and its message says why.
-pub const STATUS_FAILED: &str = "failed";
-
 impl PeakTable {
     /// The table of `cases` (of `study`) with their `outcomes`, matched by case index:
     /// `case_index`, `case`, the parameter columns, the peak columns (then one set per
@@ -211,8 +203,45 @@ impl PeakTable {
         Self { columns: self.columns.iter().map(|(name, data)| (name.clone(), data.slice(rows.clone()))).collect() }
     }
 
+    /// The column of that name (a parameter's, or one read back from a file).
     pub fn column(&self, name: &str) -> Option<&ColumnData> {
         self.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c)
+    }
+
+    /// The column `column`, if the table has it.
+    pub fn get(&self, column: &Column) -> Option<&ColumnData> {
+        self.column(&column.name())
+    }
+
+    /// The numbers of column `column`, if the table has it and it holds numbers.
+    pub fn numbers_of(&self, column: &Column) -> Option<&Numbers> {
+        self.numbers(&column.name())
+    }
+
+    fn fixed_texts(&self, fixed: Fixed) -> Option<&[Option<Text>]> {
+        self.texts(fixed.name())
+    }
+
+    /// Whether the table has a `status` column.
+    pub fn has_status(&self) -> bool {
+        self.fixed_texts(Fixed::Status).is_some()
+    }
+
+    /// Row `r`'s status; `None` without a status column, past the end, or for a cell
+    /// that is no status.
+    pub fn status(&self, r: usize) -> Option<Status> {
+        Status::parse(self.fixed_texts(Fixed::Status)?.get(r)?.as_deref()?)
+    }
+
+    /// Whether row `r` holds peaks to check: its status is ok, or the table has no status
+    /// column (a table of peaks alone).
+    pub fn ran(&self, r: usize) -> bool {
+        !self.has_status() || self.status(r) == Some(Status::Ok)
+    }
+
+    /// Row `r`'s message, if the table has messages and the cell is not empty.
+    pub fn message(&self, r: usize) -> Option<&str> {
+        self.fixed_texts(Fixed::Message)?.get(r)?.as_deref()
     }
 
     pub fn numbers(&self, name: &str) -> Option<&Numbers> {
@@ -237,7 +266,7 @@ impl PeakTable {
     /// The `case` label of row `r`: a text column's own cell, shared; a study's own
     /// table makes the name when asked.
     pub fn case_text(&self, r: usize) -> Text {
-        match self.column("case") {
+        match self.get(&Column::Fixed(Fixed::Case)) {
             Some(ColumnData::Text(v)) => v.get(r).cloned().flatten().unwrap_or_else(|| "".into()),
             Some(c) => c.label(r).unwrap_or_default().into(),
             None => r.to_string().into(),
@@ -282,11 +311,12 @@ impl PeakTable {
         Self { columns }
     }
 
-    /// Rows whose status is not ok.
+    /// Rows whose status is not ok (none without a status column).
     pub fn failed_rows(&self) -> Vec<usize> {
-        self.texts("status")
-            .map(|v| (0..v.len()).filter(|&i| v[i].as_deref() != Some(STATUS_OK)).collect())
-            .unwrap_or_default()
+        if !self.has_status() {
+            return vec![];
+        }
+        (0..self.n_rows()).filter(|&r| self.status(r) != Some(Status::Ok)).collect()
     }
 }
 
@@ -315,14 +345,10 @@ pub(super) fn frequency_columns(cases: &[StudyCase]) -> Vec<(String, ColumnData)
         return vec![];
     }
     vec![
-        (BRIDGE_N0.to_string(), ColumnData::Number(f.iter().map(|f| f.map(|f| f.n0_hz)).collect())),
-        (BRIDGE_N3.to_string(), ColumnData::Number(f.iter().map(|f| f.map(|f| f.n3_hz)).collect())),
+        (Fixed::BridgeN0.name().into(), ColumnData::Number(f.iter().map(|f| f.map(|f| f.n0_hz)).collect())),
+        (Fixed::BridgeN3.name().into(), ColumnData::Number(f.iter().map(|f| f.map(|f| f.n3_hz)).collect())),
     ]
 }
-
-/// Columns of the bridge's first and third bending frequencies (Hz).
-pub const BRIDGE_N0: &str = "bridge_n0_hz";
-pub const BRIDGE_N3: &str = "bridge_n3_hz";
 
 /// The bridge frequencies all `cases` share, if they share them.
 pub fn shared_bridge_frequencies(cases: &[StudyCase]) -> Option<crate::solve::deck_band::BridgeFrequencies> {

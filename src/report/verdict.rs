@@ -4,7 +4,7 @@
 //! Text only; the command prints and writes.
 
 use super::bounds::{Breach, CaseLabels, Violation};
-use super::table::{PeakTable, STATUS_OK, Text};
+use super::table::{PeakTable, Text};
 use super::warnings::WarningNote;
 use crate::study::Bound;
 use serde::Serialize;
@@ -228,7 +228,7 @@ impl Verdict {
     pub fn new(inputs: VerdictInputs) -> Self {
         let VerdictInputs { study, table, stats, bounds, violations, warnings, deny_warnings } = inputs;
         let labels = CaseLabels::of(table, stats);
-        let messages = table.texts("message").unwrap_or(&[]);
+        let messages = table.texts(crate::response::schema::Fixed::Message.name()).unwrap_or(&[]);
         let failed_cases: Vec<FailedCase> = table
             .failed_rows()
             .into_iter()
@@ -423,9 +423,7 @@ fn bound_result(
     };
     let (mut checked, mut closest) = (0, None::<(usize, f64, f64)>);
     if let Some(t) = table {
-        let labels_ok = |row: usize| {
-            b.statistic.is_some() || t.texts("status").is_none_or(|s| s[row].as_deref() == Some(STATUS_OK))
-        };
+        let labels_ok = |row: usize| b.statistic.is_some() || t.ran(row);
         let values = t.numbers(&column);
         for row in (0..t.n_rows()).filter(|&r| labels_ok(r)) {
             checked += 1;

@@ -98,10 +98,11 @@ pub fn contact_loss_warning(cases: usize, first_case: Option<String>) -> Option<
 /// the balance to close. `None` when there are none.
 pub fn energy_balance_warning(table: &super::table::PeakTable) -> Option<WarningNote> {
     let errors = table.numbers("energy_balance_error")?;
-    let status = table.texts("status")?;
-    let mut off = (0..table.n_rows()).filter(|&r| {
-        status[r].as_deref() == Some(super::table::STATUS_OK) && errors.get(r).is_some_and(|e| e > ENERGY_WARNING_RATIO)
-    });
+    if !table.has_status() {
+        return None;
+    }
+    let ok = |r| table.status(r) == Some(crate::response::schema::Status::Ok);
+    let mut off = (0..table.n_rows()).filter(|&r| ok(r) && errors.get(r).is_some_and(|e| e > ENERGY_WARNING_RATIO));
     let first = off.next()?;
     let worst = (0..table.n_rows()).filter_map(|r| errors.get(r)).fold(0.0, f64::max);
     Some(WarningNote {

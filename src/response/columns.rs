@@ -19,6 +19,8 @@ pub struct PeakColumn {
     pub needs: Needs,
     /// `vtb run` charts it against each swept parameter (a bounded column is charted too).
     pub charted: bool,
+    /// The summary's statistics over random-track samples show it (mean / p95 / bound).
+    pub sample_summary: bool,
     /// Significant digits shown in summaries and on the console (the tables keep every
     /// digit): four for a peak, five for the amplification factor, whose interest is its
     /// excess over 1.
@@ -88,6 +90,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Car body displacement (mm)",
         needs: Needs::CarBody,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -98,6 +101,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Car body acceleration (m/s²)",
         needs: Needs::CarBody,
         charted: true,
+        sample_summary: true,
         digits: 4,
     },
     PeakColumn {
@@ -108,6 +112,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Rail displacement (mm)",
         needs: Needs::Track,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -118,6 +123,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Rail acceleration (m/s²)",
         needs: Needs::Track,
         charted: true,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -128,6 +134,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Bridge displacement (mm)",
         needs: Needs::Bridge,
         charted: true,
+        sample_summary: true,
         digits: 4,
     },
     PeakColumn {
@@ -138,6 +145,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Bridge deck acceleration (m/s²)",
         needs: Needs::Bridge,
         charted: true,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -148,6 +156,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Deck acceleration, EN 1990 A2 band (m/s²)",
         needs: Needs::Bridge,
         charted: false,
+        sample_summary: true,
         digits: 4,
     },
     PeakColumn {
@@ -158,6 +167,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Bridge static displacement (mm)",
         needs: Needs::Bridge,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -168,6 +178,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Dynamic amplification 1 + φ'dyn",
         needs: Needs::Bridge,
         charted: false,
+        sample_summary: false,
         digits: 5,
     },
     PeakColumn {
@@ -178,6 +189,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Bridge end rotation (rad)",
         needs: Needs::Bridge,
         charted: false,
+        sample_summary: false,
         digits: 3,
     },
     PeakColumn {
@@ -188,6 +200,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Front wheel contact force, max (kN)",
         needs: Needs::Vehicle,
         charted: true,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -198,6 +211,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Front wheel contact force, min (kN)",
         needs: Needs::Vehicle,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -208,6 +222,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Rear wheel contact force, max (kN)",
         needs: Needs::Vehicle,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -218,6 +233,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Rear wheel contact force, min (kN)",
         needs: Needs::Vehicle,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -228,6 +244,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Unloading ratio ΔQ/Q₀",
         needs: Needs::Vehicle,
         charted: true,
+        sample_summary: true,
         digits: 3,
     },
     PeakColumn {
@@ -238,6 +255,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Time in tension or off the rail (s)",
         needs: Needs::Vehicle,
         charted: false,
+        sample_summary: false,
         digits: 3,
     },
     PeakColumn {
@@ -248,6 +266,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Landing impact force (kN)",
         needs: Needs::Vehicle,
         charted: true,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -258,6 +277,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Front wheel load, max (kN)",
         needs: Needs::Vehicle,
         charted: false,
+        sample_summary: false,
         digits: 4,
     },
     PeakColumn {
@@ -268,6 +288,7 @@ pub const PEAK_COLUMNS: &[PeakColumn] = &[
         axis: "Energy balance error (-)",
         needs: Needs::Nothing,
         charted: false,
+        sample_summary: false,
         digits: 3,
     },
 ];

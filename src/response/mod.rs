@@ -8,6 +8,7 @@ pub mod histories;
 pub mod json_float;
 pub mod outcome;
 pub mod peaks;
+pub mod schema;
 
 pub use histories::Histories;
 pub use outcome::CaseOutcome;

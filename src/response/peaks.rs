@@ -268,6 +268,11 @@ impl CasePeaks {
     pub fn contact_rear(&self) -> Extremes {
         Self::joined(&self.contact, &self.rear_wheels)
     }
+    /// The contact extremes of vehicle `k`'s wheels, front to rear; `None` past the train.
+    pub fn vehicle_contact(&self, k: usize) -> Option<&[Extremes]> {
+        let (a, b) = (*self.front_wheels.get(k)?, *self.rear_wheels.get(k)?);
+        self.contact.get(a..=b)
+    }
     pub fn wheel_load_front(&self) -> Extremes {
         Self::joined(&self.wheel_load, &self.front_wheels)
     }

@@ -86,10 +86,6 @@ pub struct RangeDef {
     pub step: f64,
 }
 
-/// The statistics over random-track samples a bound may name, as the statistics table's
-/// column suffixes (`report::stats`).
-pub const STATISTICS: [&str; 7] = ["mean", "std", "min", "max", "p50", "p95", "p95_upper95"];
-
 /// An upper and/or lower bound on one peak column.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]

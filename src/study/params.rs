@@ -70,20 +70,44 @@ pub struct Named {
     /// Part of the case's irregularities (which need an `irregularity` to mean anything).
     pub irregularity: bool,
     pub sets: &'static str,
+    /// What it is, with its unit: the tables' description of its column.
+    pub words: &'static str,
 }
 
 /// Every named parameter, once: parsing, naming, the kinds of their values and which
 /// model paths they set all read this table. Everything else is a model path.
 pub const NAMED: [Named; 11] = [
-    Named { param: Param::SpeedMs, name: "speed_ms", text: false, irregularity: false, sets: "run.speed_m_per_s" },
-    Named { param: Param::SpeedKmh, name: "speed_kmh", text: false, irregularity: false, sets: "run.speed_m_per_s" },
-    Named { param: Param::Irregularity, name: "irregularity", text: true, irregularity: true, sets: "irregularities" },
+    Named {
+        param: Param::SpeedMs,
+        name: "speed_ms",
+        text: false,
+        irregularity: false,
+        sets: "run.speed_m_per_s",
+        words: "Train speed (m/s)",
+    },
+    Named {
+        param: Param::SpeedKmh,
+        name: "speed_kmh",
+        text: false,
+        irregularity: false,
+        sets: "run.speed_m_per_s",
+        words: "Train speed (km/h)",
+    },
+    Named {
+        param: Param::Irregularity,
+        name: "irregularity",
+        text: true,
+        irregularity: true,
+        sets: "irregularities",
+        words: "Irregularity type",
+    },
     Named {
         param: Param::Sample,
         name: "sample",
         text: false,
         irregularity: false,
         sets: "irregularities.random.sample",
+        words: "Random track sample",
     },
     Named {
         param: Param::DipDepthMm,
@@ -91,6 +115,7 @@ pub const NAMED: [Named; 11] = [
         text: false,
         irregularity: true,
         sets: "irregularities.dips.*.depth_m",
+        words: "Dip depth (mm)",
     },
     Named {
         param: Param::DipLengthM,
@@ -98,6 +123,7 @@ pub const NAMED: [Named; 11] = [
         text: false,
         irregularity: true,
         sets: "irregularities.dips.*.length_m",
+        words: "Dip length (m)",
     },
     Named {
         param: Param::DipCentreM,
@@ -105,6 +131,7 @@ pub const NAMED: [Named; 11] = [
         text: false,
         irregularity: true,
         sets: "irregularities.dips.*.centre_m",
+        words: "Dip centre along the track (m)",
     },
     Named {
         param: Param::VoidStartM,
@@ -112,6 +139,7 @@ pub const NAMED: [Named; 11] = [
         text: false,
         irregularity: true,
         sets: "irregularities.voids.*.start_m",
+        words: "Void start along the track (m)",
     },
     Named {
         param: Param::VoidLengthM,
@@ -119,6 +147,7 @@ pub const NAMED: [Named; 11] = [
         text: false,
         irregularity: true,
         sets: "irregularities.voids.*.length_m",
+        words: "Void length (m)",
     },
     Named {
         param: Param::VoidLayer,
@@ -126,8 +155,16 @@ pub const NAMED: [Named; 11] = [
         text: true,
         irregularity: true,
         sets: "irregularities.voids.*.layer",
+        words: "Layer the void removes",
     },
-    Named { param: Param::Integrator, name: "integrator", text: true, irregularity: false, sets: "run.integrator" },
+    Named {
+        param: Param::Integrator,
+        name: "integrator",
+        text: true,
+        irregularity: false,
+        sets: "run.integrator",
+        words: "Time integrator",
+    },
 ];
 
 /// How many steps of `path` the pattern `sets` (a dotted path, `*` for any index)
@@ -159,6 +196,15 @@ impl Param {
         match self {
             Param::Path(p) => p.dotted(),
             named => named.named().map_or_else(String::new, |n| n.name.to_string()),
+        }
+    }
+
+    /// Its column's description: a named parameter's words, else "Study parameter
+    /// `name` (unit)".
+    pub fn words(name: &str) -> String {
+        match NAMED.iter().find(|n| n.name == name) {
+            Some(n) => n.words.to_string(),
+            None => crate::response::schema::Column::param_words(name),
         }
     }
 

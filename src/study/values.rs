@@ -62,12 +62,10 @@ pub(super) fn check_bound(b: &Bound) -> Result<(), (BoundField, String)> {
         ));
     }
     if let Some(s) = &b.statistic
-        && !super::file::STATISTICS.contains(&s.as_str())
+        && crate::response::schema::Statistic::parse(s).is_none()
     {
-        return Err((
-            BoundField::Statistic,
-            format!("unknown statistic `{s}`; one of {}", super::file::STATISTICS.join(", ")),
-        ));
+        let names = crate::response::schema::Statistic::names().join(", ");
+        return Err((BoundField::Statistic, format!("unknown statistic `{s}`; one of {names}")));
     }
     match (b.min, b.max) {
         (None, None) => Err((BoundField::Column, "a bound needs `max`, `min` or both".into())),
