@@ -7,7 +7,7 @@
 //! grid point when the case runs (about 50 µs against milliseconds of simulation), by the
 //! same code and so to the same bits.
 
-use super::expand::Grid;
+use super::grid::DesignedCases;
 use super::params::AxisValue;
 use crate::model::hslm::Hslm;
 use crate::model::observation::PeakWindow;
@@ -32,30 +32,28 @@ pub struct StudyCase {
     pub fingerprint: u64,
     /// The digest of the case's [`BatchKey`]; `None` for a case that runs alone.
     pub batch_key: Option<u64>,
-    /// The study's grid and this case's point in it: the model, built again on demand.
+    /// The study's design and this case's point in it: the model, built again on demand.
     recipe: Recipe,
 }
 
 #[derive(Debug, Clone)]
 struct Recipe {
-    grid: Arc<Grid>,
+    cases: Arc<DesignedCases>,
     point: GridPoint,
 }
 
-/// A case's place in its study's grid, and what its name is made of.
+/// A case's point in its study's design, and what its name is made of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct GridPoint {
-    /// The explicit case (or the one nameless entry) and the case's position in the
-    /// grid of its axes.
-    entry: u32,
-    flat: u32,
+    /// The point (which is the case's index).
+    point: u32,
     /// The case's index, after its name when another case's name is the same.
     suffix: Option<u32>,
 }
 
 impl GridPoint {
-    fn name(&self, grid: &Grid) -> String {
-        let name = grid.case_name(self.entry as usize, self.flat as usize);
+    fn name(&self, cases: &DesignedCases) -> String {
+        let name = cases.design.case_name(self.point as usize);
         match self.suffix {
             Some(index) => format!("{name} #{index}"),
             None => name,
@@ -69,7 +67,7 @@ impl GridPoint {
 /// names made of many axes were tens of MB, and each parameter column 0.8 MB).
 #[derive(Clone)]
 pub struct CaseGrid {
-    grid: Option<Arc<Grid>>,
+    grid: Option<Arc<DesignedCases>>,
     points: Arc<[GridPoint]>,
 }
 
@@ -77,7 +75,7 @@ impl CaseGrid {
     /// The grid points of `cases` (of one study), in their order.
     pub fn of(cases: &[StudyCase]) -> Self {
         Self {
-            grid: cases.first().map(|c| Arc::clone(&c.recipe.grid)),
+            grid: cases.first().map(|c| Arc::clone(&c.recipe.cases)),
             points: cases.iter().map(|c| c.recipe.point).collect(),
         }
     }
@@ -103,8 +101,8 @@ impl CaseGrid {
     /// Case `r`'s value of study column `column` (`None` where it does not set it, or
     /// past the end).
     pub fn value(&self, r: usize, column: usize) -> Option<AxisValue> {
-        let (p, grid) = (self.points.get(r)?, self.grid.as_deref()?);
-        grid.value(p.entry as usize, p.flat as usize, column)
+        let (p, cases) = (self.points.get(r)?, self.grid.as_deref()?);
+        cases.design.value(p.point as usize, column)
     }
 }
 
@@ -206,7 +204,7 @@ impl PartialEq for CaseValues {
     }
 }
 
-const _: () = assert!(std::mem::size_of::<GridPoint>() == 16);
+const _: () = assert!(std::mem::size_of::<GridPoint>() == 12);
 
 /// What the report reads of a case's model, kept for every case of a study.
 #[derive(Debug, Clone, PartialEq)]
@@ -303,16 +301,10 @@ impl SharedFacts {
 }
 
 impl StudyCase {
-    pub(super) fn new(
-        index: usize,
-        valid: &ValidCase,
-        facts: &mut SharedFacts,
-        grid: &Arc<Grid>,
-        at: (usize, usize),
-    ) -> Self {
-        // A study has at most `MAX_CASES` cases, so a grid point and an index fit in u32.
-        let point = GridPoint { entry: at.0 as u32, flat: at.1 as u32, suffix: None };
-        let recipe = Recipe { grid: Arc::clone(grid), point };
+    pub(super) fn new(index: usize, valid: &ValidCase, facts: &mut SharedFacts, cases: &Arc<DesignedCases>) -> Self {
+        // A study has at most `MAX_CASES` cases, so a point and an index fit in u32.
+        let point = GridPoint { point: index as u32, suffix: None };
+        let recipe = Recipe { cases: Arc::clone(cases), point };
         Self {
             index,
             facts: facts.share(CaseFacts::of(valid)),
@@ -326,7 +318,7 @@ impl StudyCase {
     /// speed_ms=37`), its index after it when another case's is the same. Made when
     /// asked for (a few microseconds), so that a study holds no names.
     pub fn name(&self) -> String {
-        self.recipe.point.name(&self.recipe.grid)
+        self.recipe.point.name(&self.recipe.cases)
     }
 
     /// Adds the case's index to its name, which another case has too.
@@ -336,21 +328,19 @@ impl StudyCase {
 
     /// The case's value of study column `k` (`None` where the case does not set it).
     pub fn value(&self, k: usize) -> Option<AxisValue> {
-        let GridPoint { entry, flat, .. } = self.recipe.point;
-        self.recipe.grid.value(entry as usize, flat as usize, k)
+        self.recipe.cases.design.value(self.recipe.point.point as usize, k)
     }
 
     /// One value per study column (`None` where this case does not set it).
     pub fn values(&self) -> Vec<Option<AxisValue>> {
-        (0..self.recipe.grid.n_columns()).map(|k| self.value(k)).collect()
+        (0..self.recipe.cases.design.n_columns()).map(|k| self.value(k)).collect()
     }
 
     /// The case's model, checked: built again from the study's base and the case's
     /// values as the study's expansion built it. It cannot fail where the expansion
     /// passed; the error says so if it ever does.
     pub fn model(&self) -> Result<ValidCase, String> {
-        let GridPoint { entry, flat, .. } = self.recipe.point;
-        self.recipe.grid.build(entry as usize, flat as usize).map_err(|(message, _)| {
+        self.recipe.cases.build(self.recipe.point.point as usize).map_err(|(message, _)| {
             format!("internal error: case {} no longer builds as the study was checked: {message}", self.name())
         })
     }

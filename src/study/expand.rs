@@ -5,15 +5,13 @@
 
 use super::base::base_case;
 use super::file::StudyFile;
+use super::grid::{BuildError, DesignedCases, Entry, Grid};
 use super::locate::{Assignment, culprit_key, locate_parameter};
-use super::params::{self, AxisValue, Param};
+use super::params::{AxisValue, Param};
 use super::report::Report;
 use super::source::Step;
 use super::values::{axis_value, axis_values, check_bound, check_param};
 use super::{MAX_CASES, Problem, Study, StudyCase, check_name};
-use crate::model::Case;
-use crate::model::settings::Integrator;
-use crate::solve::ValidCase;
 use serde_json::Value;
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
@@ -21,9 +19,6 @@ use std::sync::Arc;
 
 /// Most distinct reasons for invalid cases listed; the rest are counted.
 const MAX_REASONS: usize = 20;
-
-/// An explicit case: its name and what it sets.
-type Entry = (String, Vec<Assignment>);
 
 /// The problems of the content (base, cases, axes, bounds, each expanded case), and the
 /// study when there were none that keep it from being expanded.
@@ -45,7 +40,7 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     let (mut columns, entries) = explicit_cases(&file, base_tree.as_ref(), report)?;
     let n0_hz = super::en_speeds::base_n0_hz(base.as_ref());
     let axes = axes(&file, base_tree.as_ref(), n0_hz, &mut columns, report);
-    let grid = check_grid_size(&file, &entries, &axes, report);
+    check_grid_size(&file, &entries, &axes, report);
     for (i, b) in file.bounds.iter().enumerate() {
         if let Err((field, m)) = check_bound(b) {
             report.value(&[Step::Key("bound"), Step::Index(i), Step::Key(field.key())], &b.column, m);
@@ -54,9 +49,9 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     if !report.problems.is_empty() {
         return None;
     }
-    let sources = columns.iter().map(|c| (c.clone(), axes.iter().position(|(n, _)| n == c))).collect();
-    let grid_of = Arc::new(Grid { base: base?, entries, axes, sources, en_integrator: !study_sets_integrator(&file) });
-    let cases = build_cases(&grid_of, &file, grid, report);
+    let design = Box::new(Grid::new(entries, axes, &columns));
+    let cases_of = Arc::new(DesignedCases::new(base?, design, !study_sets_integrator(&file)));
+    let cases = build_cases(&cases_of, &file, report);
     super::check_bounds_can_be_met(&file, &cases, report);
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
@@ -203,12 +198,7 @@ fn axes(
 }
 
 /// The number of cases of the grid, refused beyond [`MAX_CASES`].
-fn check_grid_size(
-    file: &StudyFile,
-    entries: &[Entry],
-    axes: &[(String, Vec<AxisValue>)],
-    report: &mut Report,
-) -> usize {
+fn check_grid_size(file: &StudyFile, entries: &[Entry], axes: &[(String, Vec<AxisValue>)], report: &mut Report) {
     let grid: usize = axes.iter().try_fold(entries.len(), |n, (_, v)| n.checked_mul(v.len())).unwrap_or(usize::MAX);
     if grid > MAX_CASES {
         let last = file.axes.len().saturating_sub(1);
@@ -218,7 +208,6 @@ fn check_grid_size(
             format!("the study expands to {grid} cases, more than the {MAX_CASES} allowed"),
         );
     }
-    grid
 }
 
 /// Distinct reasons (message, culprit key) for refused cases with the cases they hit, in
@@ -243,165 +232,39 @@ impl Refusals {
     }
 }
 
-/// The assignments of case `flat` of an entry: the entry's own, then one value per axis
-/// (the last axis varying fastest).
-fn grid_point(sets: &[Assignment], axes: &[(String, Vec<AxisValue>)], flat: usize) -> Vec<Assignment> {
-    let mut assignments: Vec<Assignment> = sets.to_vec();
-    let mut picks = vec![0; axes.len()];
-    let mut rest = flat;
-    for a in (0..axes.len()).rev() {
-        picks[a] = rest % axes[a].1.len();
-        rest /= axes[a].1.len();
-    }
-    for (a, (n, v)) in axes.iter().enumerate() {
-        assignments.push(Assignment { key: n.clone(), param: Param::parse(n), value: v[picks[a]].clone() });
-    }
-    assignments
-}
-
-/// The study's base, explicit cases and axes: what every case's model is built from.
-pub(super) struct Grid {
-    base: Case,
-    entries: Vec<Entry>,
-    axes: Vec<(String, Vec<AxisValue>)>,
-    /// Each study column's key, and the axis it is (`None`: the explicit cases set it).
-    sources: Vec<(String, Option<usize>)>,
-    /// HSLM cases get [`EN_INTEGRATOR`] (the study names no integrator).
-    en_integrator: bool,
-}
-
-impl std::fmt::Debug for Grid {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Grid {{ {} entries, {} axes }}", self.entries.len(), self.axes.len())
-    }
-}
-
-/// Why a grid point's model cannot be built: the apply error's message and study keys,
-/// or the model error.
-enum BuildError {
-    Apply(params::ApplyError),
-    Model(crate::model::ModelError),
-}
-
-impl Grid {
-    /// Cases per explicit case: the product of the axes' lengths.
-    fn per_entry(&self) -> usize {
-        self.axes.iter().map(|(_, v)| v.len()).product()
-    }
-
-    /// The assignments of case `flat` of explicit case `entry`.
-    fn assignments(&self, entry: usize, flat: usize) -> Vec<Assignment> {
-        grid_point(&self.entries[entry].1, &self.axes, flat)
-    }
-
-    /// The name of case `flat` of explicit case `entry` ([`grid_case_name`]), before any
-    /// index is added to tell it from another case's.
-    pub(super) fn case_name(&self, entry: usize, flat: usize) -> String {
-        let (entry_name, sets) = &self.entries[entry];
-        grid_case_name(entry_name, &self.assignments(entry, flat)[sets.len()..])
-    }
-
-    /// The value of study column `column` in case `flat` of explicit case `entry`
-    /// (`None` where the case does not set it).
-    pub(super) fn value(&self, entry: usize, flat: usize, column: usize) -> Option<AxisValue> {
-        match &self.sources[column] {
-            (_, Some(a)) => {
-                // The axes after `a` vary faster.
-                let inner: usize = self.axes[a + 1..].iter().map(|(_, v)| v.len()).product();
-                let values = &self.axes[*a].1;
-                Some(values[(flat / inner) % values.len()].clone())
-            }
-            (key, None) => self.entries[entry].1.iter().find(|s| s.key == *key).map(|s| s.value.clone()),
-        }
-    }
-
-    /// The study's columns.
-    pub(super) fn n_columns(&self) -> usize {
-        self.sources.len()
-    }
-
-    /// The checked model of `assignments` (of this grid).
-    fn build_from(&self, assignments: &[Assignment]) -> Result<ValidCase, BuildError> {
-        let typed: Vec<(Param, AxisValue)> = assignments.iter().map(|a| (a.param.clone(), a.value.clone())).collect();
-        let mut c = params::apply(&self.base, &typed).map_err(BuildError::Apply)?;
-        if self.en_integrator && c.train.hslm.is_some() {
-            c.run.integrator = EN_INTEGRATOR;
-        }
-        ValidCase::new(c).map_err(BuildError::Model)
-    }
-
-    /// The checked model of case `flat` of explicit case `entry`, as the expansion built
-    /// it; the reason if it cannot be built.
-    pub(super) fn build(&self, entry: usize, flat: usize) -> Result<ValidCase, (String, Vec<String>)> {
-        self.build_from(&self.assignments(entry, flat)).map_err(|e| match e {
-            BuildError::Apply(e) => (e.message, e.keys),
-            BuildError::Model(e) => (e.to_string(), vec![]),
-        })
-    }
-}
-
-/// Every case of the grid, built and checked; the refused ones reported.
-fn build_cases(grid: &Arc<Grid>, file: &StudyFile, n_cases: usize, report: &mut Report) -> Vec<StudyCase> {
-    let mut cases = Vec::with_capacity(n_cases);
+/// Every case of the design, built and checked; the refused ones reported.
+fn build_cases(cases_of: &Arc<DesignedCases>, file: &StudyFile, report: &mut Report) -> Vec<StudyCase> {
+    let n_points = cases_of.design.len();
+    let mut cases = Vec::with_capacity(n_points);
     let mut refused = Refusals::default();
     let mut facts = super::case::SharedFacts::default();
     // Each kept case's name as a hash: the names themselves are made again when read.
-    let mut name_hashes = Vec::with_capacity(n_cases);
-    let per_entry = grid.per_entry();
-    for (e, (entry_name, sets)) in grid.entries.iter().enumerate() {
-        for flat in 0..per_entry {
-            let index = cases.len() + refused.count;
-            let assignments = grid.assignments(e, flat);
-            let name = grid_case_name(entry_name, &assignments[sets.len()..]);
-            match grid.build_from(&assignments) {
-                Ok(valid) => {
-                    name_hashes.push(super::fingerprint::fnv1a(name.as_bytes()));
-                    cases.push(StudyCase::new(index, &valid, &mut facts, grid, (e, flat)));
-                }
-                Err(error) => {
-                    // An apply error names its study keys; a model error its parameters.
-                    let (message, keys) = match error {
-                        BuildError::Apply(e) => (e.message, e.keys),
-                        BuildError::Model(e) => {
-                            let keys = culprit_of(&e, &assignments, report, file);
-                            (e.to_string(), keys)
-                        }
-                    };
-                    let culprit = keys.into_iter().next();
-                    refused.add(message, culprit, index);
-                }
+    let mut name_hashes = Vec::with_capacity(n_points);
+    for point in 0..n_points {
+        let assignments = cases_of.design.assignments(point);
+        match cases_of.build_from(&assignments) {
+            Ok(valid) => {
+                let name = cases_of.design.case_name(point);
+                name_hashes.push(super::fingerprint::fnv1a(name.as_bytes()));
+                cases.push(StudyCase::new(point, &valid, &mut facts, cases_of));
+            }
+            Err(error) => {
+                // An apply error names its study keys; a model error its parameters.
+                let (message, keys) = match error {
+                    BuildError::Apply(e) => (e.message, e.keys),
+                    BuildError::Model(e) => {
+                        let keys = culprit_of(&e, &assignments, report, file);
+                        (e.to_string(), keys)
+                    }
+                };
+                let culprit = keys.into_iter().next();
+                refused.add(message, culprit, point);
             }
         }
     }
     report_refusals(refused, cases.len(), file, report);
     make_names_unique(&mut cases, &name_hashes);
     cases
-}
-
-/// A grid case's name, from what it sets: the explicit case's name (if any), then each
-/// axis's value, words alone and numbers as `axis=value`, separated by spaces:
-/// `dip_and_void speed_ms=37`. Never a bare number, so that the `case` column reads as
-/// text everywhere; `base` for the one case of a study without axes or cases.
-fn grid_case_name(entry_name: &str, axis_values: &[Assignment]) -> String {
-    let mut parts: Vec<String> = vec![];
-    if !entry_name.is_empty() {
-        parts.push(entry_name.to_string());
-    }
-    let plain = |t: &str| {
-        !t.is_empty() && t.parse::<f64>().is_err() && !t.contains([' ', '=']) && !t.chars().any(char::is_control)
-    };
-    for a in axis_values {
-        let part = match &a.value {
-            AxisValue::Text(t) if plain(t) => t.clone(),
-            v => format!("{}={v}", a.key),
-        };
-        // Names become file names and `--case A,B` picks: no separator, no control character.
-        let part: String =
-            part.chars().map(|c| if super::NAME_FORBIDDEN.contains(&c) || c.is_control() { '_' } else { c }).collect();
-        parts.push(part);
-    }
-    let name = parts.join(" ");
-    if name.trim().is_empty() { "base".to_string() } else { name.trim().to_string() }
 }
 
 /// Names made from values can meet (a value written two ways, a character replaced):
@@ -426,13 +289,6 @@ fn make_names_unique(cases: &mut [StudyCase], name_hashes: &[u64]) {
         }
     }
 }
-
-/// The integrator of an HSLM case when the study names none: average acceleration,
-/// which adds no numerical damping. A dissipative scheme (the paper preset's Newmark
-/// γ = 0.55) damps the span's first mode by about (γ - ½) ω Δt / 2 on top of its
-/// structural ratio, 0.08 percentage points at 5 Hz and 1 ms (8 % of a 1 % ratio), and
-/// lowers the resonant peaks the EN check is about.
-pub const EN_INTEGRATOR: Integrator = Integrator::AverageAcceleration;
 
 /// Whether the study file sets the integrator anywhere: in `[base]`, a case or an axis.
 fn study_sets_integrator(file: &StudyFile) -> bool {

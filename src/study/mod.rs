@@ -10,6 +10,7 @@ mod error;
 mod expand;
 pub mod file;
 pub mod fingerprint;
+mod grid;
 mod locate;
 pub mod params;
 mod report;
@@ -19,6 +20,7 @@ mod values;
 pub use case::{CaseFacts, CaseGrid, CaseNames, CaseValues, StudyCase, model_fingerprint};
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
+pub use grid::EN_INTEGRATOR;
 pub use params::{AxisValue, Param};
 
 use report::{Report, check_structure};
