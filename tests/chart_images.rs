@@ -11,7 +11,7 @@
 //! `VTB_BLESS_CHARTS=1 cargo test --release --test chart_images`.
 
 use std::path::PathBuf;
-use vtb::report::render::{self, Chart, Level, PeakMark, Placed, Rect, Series, TextKind};
+use vtb::report::chart::render::{self, Chart, Level, PeakMark, Placed, Rect, Series, TextKind};
 
 /// A decaying oscillation with a spike: like a contact force over a dip.
 fn history(peak_at: f64, amplitude: f64, base: f64) -> (Vec<f64>, Vec<f64>) {
@@ -97,7 +97,7 @@ fn band_and_glyphs() -> Chart {
         markers: true,
         ..Default::default()
     };
-    vtb::report::charts::shade_mean_to_p95(&mut chart);
+    vtb::report::chart::shade_mean_to_p95(&mut chart);
     chart
 }
 

@@ -289,7 +289,8 @@ fn tables_read_well_everywhere() {
     }
 
     // Parquet key-value metadata: version, study, fingerprint, each column's unit and words.
-    let meta: Vec<(String, String)> = vtb::report::parquet::read_parquet_metadata(&out.join("peaks.parquet")).unwrap();
+    let meta: Vec<(String, String)> =
+        vtb::report::table::parquet::read_parquet_metadata(&out.join("peaks.parquet")).unwrap();
     let get = |k: &str| meta.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone()).unwrap_or_else(|| panic!("{k}"));
     assert_eq!(get("vtb.version"), env!("CARGO_PKG_VERSION"));
     assert_eq!(get("vtb.study"), "ci");
@@ -321,7 +322,10 @@ fn the_paper_study_shows_the_papers_values_beside_vtbs() {
     let rail = table.column("rail_acc_ms2").unwrap().f64().unwrap().get(1).unwrap();
     let diff = 100.0 * (rail - 21.88) / 21.88;
     let row = section.lines().find(|l| l.starts_with("| Rail acceleration")).unwrap();
-    assert!(row.contains(&format!("| 21.88 | {} | {diff:+.1} %", vtb::report::number::significant(rail, 4))), "{row}");
+    assert!(
+        row.contains(&format!("| 21.88 | {} | {diff:+.1} %", vtb::report::table::number::significant(rail, 4))),
+        "{row}"
+    );
 }
 
 /// What the tests read from a JUnit report.

@@ -11,7 +11,7 @@ mod common;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use vtb::report::render::{self, Chart, HEIGHT_PX, PeakMark, Series, WIDTH_PX};
+use vtb::report::chart::render::{self, Chart, HEIGHT_PX, PeakMark, Series, WIDTH_PX};
 
 const REST: &str = r#"
 [[axis]]
@@ -317,7 +317,7 @@ fn a_band_is_shaded_between_its_two_series() {
         ..Default::default()
     };
     let without = render::svg(&chart).unwrap();
-    vtb::report::charts::shade_mean_to_p95(&mut chart);
+    vtb::report::chart::shade_mean_to_p95(&mut chart);
     assert_eq!(chart.bands.len(), 1);
     let with = render::svg(&chart).unwrap();
     assert!(!without.contains("<polygon") && with.contains("<polygon"), "one filled outline more");

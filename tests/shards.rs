@@ -249,7 +249,7 @@ fn merge_reads_the_folders_a_library_caller_writes() {
             &folder,
             &study,
             &cases,
-            vtb::report::rows::TableRows::filled_with(&study, &cases, &report.outcomes),
+            vtb::report::table::rows::TableRows::filled_with(&study, &cases, &report.outcomes),
             &facts,
         )
         .unwrap();

@@ -5,9 +5,9 @@
 //! cases' own peaks, bit for bit, across chunk boundaries.
 
 use vtb::report::StudyFolder;
-use vtb::report::number::round_time_s;
-use vtb::report::parquet::{ROWS_PER_WRITE, read_parquet};
-use vtb::report::rows::TableRows;
+use vtb::report::table::number::round_time_s;
+use vtb::report::table::parquet::{ROWS_PER_WRITE, read_parquet};
+use vtb::report::table::rows::TableRows;
 use vtb::report::table::{ColumnData, PeakTable};
 use vtb::report::write::{TableFacts, write_results};
 use vtb::response::columns::PEAK_COLUMNS;
@@ -161,7 +161,12 @@ fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
     let in_memory = PeakTable::from_outcomes(&study, &study.cases, &outcomes);
     let again = dir.join("again");
     std::fs::create_dir_all(&again).unwrap();
-    vtb::report::parquet::write_tables(&again, &in_memory, &vtb::report::parquet::TableMetadata::of(&study)).unwrap();
+    vtb::report::table::parquet::write_tables(
+        &again,
+        &in_memory,
+        &vtb::report::table::parquet::TableMetadata::of(&study),
+    )
+    .unwrap();
     assert_eq!(std::fs::read(again.join("peaks.csv")).unwrap(), std::fs::read(folder.peaks_csv()).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -12,8 +12,8 @@ mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use vtb::report::parquet::{read_parquet, write_tables};
 use vtb::report::table::ColumnData;
+use vtb::report::table::parquet::{read_parquet, write_tables};
 
 fn vtb(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().expect("vtb runs")

@@ -3,7 +3,7 @@
 use super::{load, report_verdict, study_warnings};
 use crate::cli::VerdictArgs;
 use crate::report::verdict::{Verdict, VerdictInputs};
-use crate::report::{bounds::check_bounds, parquet::read_parquet};
+use crate::report::{table::parquet::read_parquet, verdict::bounds::check_bounds};
 use anyhow::Result;
 use std::path::Path;
 use std::process::ExitCode;
@@ -12,8 +12,8 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let study = load(study_path, true)?;
     let table = read_parquet(table_path)?;
     let mut violations = check_bounds(&table, study.bounds());
-    let stats = crate::report::stats::statistics_table(&table, &study.columns);
-    violations.extend(crate::report::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
+    let stats = crate::report::table::stats::statistics_table(&table, &study.columns);
+    violations.extend(crate::report::verdict::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     if !args.quiet {
         eprintln!(
             "{}: {} rows, {} failed, {} bounds, {} violations",
@@ -26,8 +26,8 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     }
     // The study's warnings are the table's only when the table is that study's (its
     // Parquet metadata says so); a study given for its bounds alone warns of nothing here.
-    let meta = crate::report::parquet::read_parquet_metadata(table_path)?;
-    let fingerprint = meta.iter().find(|(k, _)| k == crate::report::parquet::META_FINGERPRINT).map(|(_, v)| v);
+    let meta = crate::report::table::parquet::read_parquet_metadata(table_path)?;
+    let fingerprint = meta.iter().find(|(k, _)| k == crate::report::table::parquet::META_FINGERPRINT).map(|(_, v)| v);
     let same_study = fingerprint.is_some_and(|f| *f == crate::study::fingerprint::study_fingerprint(&study));
     let mut warnings = if same_study { study_warnings(&study) } else { vec![] };
     // Tension under rigid contact, as the rows say it (a run warns of it the same way).
@@ -38,8 +38,8 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
         })
         .collect();
     let first_lost = lost.first().map(|&r| table.case_label(r));
-    warnings.extend(crate::report::warnings::contact_loss_warning(lost.len(), first_lost));
-    warnings.extend(crate::report::warnings::energy_balance_warning(&table));
+    warnings.extend(crate::report::verdict::warnings::contact_loss_warning(lost.len(), first_lost));
+    warnings.extend(crate::report::verdict::warnings::energy_balance_warning(&table));
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {}", w.line());

@@ -3,8 +3,8 @@
 use super::{
     EXIT_FAILED, EXIT_USAGE, UsageError, create_out_dir, lock_folder, report_verdict, study_warnings, write_results,
 };
-use crate::report::manifest::{Manifest, MergedPart};
-use crate::report::rows::TableRows;
+use crate::report::document::manifest::{Manifest, MergedPart};
+use crate::report::table::rows::TableRows;
 use crate::report::write::TableFacts;
 use crate::report::{CaseRecord, StudyFolder};
 use crate::study::Study;

@@ -2,7 +2,8 @@
 
 use super::{EXIT_OK, load};
 use crate::report::StudyFolder;
-use crate::report::{charts::peak_chart, parquet, render::write_chart};
+use crate::report::chart::{peak_chart, render::write_chart};
+use crate::report::table::parquet;
 use crate::study::Bound;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -82,7 +83,7 @@ pub(super) fn plot_command(table_path: &Path, args: PlotArgs) -> Result<ExitCode
     let by: Vec<&str> = by.iter().map(String::as_str).collect();
     let chart =
         peak_chart(&table, x, y, &by, &study_bounds).map_err(|e| anyhow::anyhow!("{}: {e}", table_path.display()))?;
-    if chart.series.len() > crate::report::charts::MAX_LINES {
+    if chart.series.len() > crate::report::chart::MAX_LINES {
         eprintln!(
             "warning: {} lines (one per combination of {}): choose fewer with --by, or draw a part of the table",
             chart.series.len(),

@@ -2,8 +2,8 @@
 
 use super::{EXIT_OK, load};
 use crate::model::random_track::RandomProfile;
-use crate::report::parquet;
-use crate::report::render::{Chart, PeakMark, Series, write_chart};
+use crate::report::chart::render::{Chart, PeakMark, Series, write_chart};
+use crate::report::table::parquet;
 use crate::solve::track_profile::TrackProfile;
 use anyhow::{Context, Result, bail};
 use std::path::Path;

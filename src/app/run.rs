@@ -1,7 +1,7 @@
 //! `vtb run`: a study (or a shard of it) with its journal, resume and clean stop.
 
 use super::{EXIT_INTERRUPTED, EXIT_OK, create_out_dir, load, lock_folder, write_results};
-use crate::report::rows::TableRows;
+use crate::report::table::rows::TableRows;
 use crate::report::write::TableFacts;
 use crate::report::{StudyFolder, atomic::discard, atomic::write_atomically, folder::FINISHED_FILES};
 use crate::run::{journal, runner};
@@ -164,19 +164,20 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         }
         Ok(())
     })?;
-    let journal_warning = resume_error.or(report.journal_error).map(|e| crate::report::warnings::WarningNote {
-        kind: "journal".into(),
-        text: match unrecorded {
-            0 => format!("{e}: an interruption now would lose finished cases"),
-            n => format!(
-                "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them: `--resume` would run them \
+    let journal_warning =
+        resume_error.or(report.journal_error).map(|e| crate::report::verdict::warnings::WarningNote {
+            kind: "journal".into(),
+            text: match unrecorded {
+                0 => format!("{e}: an interruption now would lose finished cases"),
+                n => format!(
+                    "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them: `--resume` would run them \
                  again, and `vtb merge` refuses this folder as a part"
-            ),
-        },
-        cases: 0,
-        first_case: String::new(),
-        every_case: false,
-    });
+                ),
+            },
+            cases: 0,
+            first_case: String::new(),
+            every_case: false,
+        });
     if !args.verdict.quiet {
         eprintln!(
             "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
@@ -198,7 +199,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     // The table is written: the progress records have served. One that cannot be removed
     // is a warning (a later --resume would reuse its cases), not a failed run.
     if let Err(e) = journal::clear(&folder) {
-        let note = crate::report::warnings::WarningNote {
+        let note = crate::report::verdict::warnings::WarningNote {
             kind: "journal".into(),
             text: format!("cannot remove {}: {e}", folder.progress_dir().display()),
             cases: 0,

@@ -2,8 +2,8 @@
 
 use super::{EXIT_FAILED, EXIT_OK, create_out_dir, load};
 use crate::report::StudyFolder;
-use crate::report::charts::{CaseHistory, history_charts, history_columns};
-use crate::report::{parquet, render::write_chart};
+use crate::report::chart::{CaseHistory, history_charts, history_columns};
+use crate::report::{chart::render::write_chart, table::parquet};
 use crate::solve::{CaseError, SimulationOptions, simulate_valid};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -56,7 +56,7 @@ pub(super) fn simulate_command(path: &Path, which: &[String], out: Option<PathBu
         })
         .collect();
     let stem = if chosen.len() == 1 { format!("{}_", stems[0]) } else { String::new() };
-    let subtitle = crate::report::charts::history_subtitle(&chosen, &study.columns);
+    let subtitle = crate::report::chart::history_subtitle(&chosen, &study.columns);
     for (signal, chart) in history_charts(&cases, &subtitle) {
         let [png, svg] = write_chart(&out.join(format!("{stem}{signal}")), &chart)?;
         eprintln!("chart {} and {}", png.display(), svg.display());

@@ -13,8 +13,8 @@
 //!   histories/                   time histories from vtb simulate
 //! ```
 
-use super::manifest::Manifest;
-use super::record::CaseRecord;
+use crate::report::document::manifest::Manifest;
+use crate::report::record::CaseRecord;
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -145,7 +145,7 @@ impl StudyFolder {
         records: impl IntoIterator<Item = R>,
     ) -> Result<()> {
         use std::io::Write;
-        super::atomic::write_atomically(&self.outcomes(), |w| {
+        crate::report::atomic::write_atomically(&self.outcomes(), |w| {
             let mut any = false;
             for record in records {
                 if any {
@@ -161,7 +161,7 @@ impl StudyFolder {
 
     /// The peak table of a finished run.
     #[cfg(feature = "tables")]
-    pub fn read_table(&self) -> Result<super::table::PeakTable> {
-        super::parquet::read_parquet(&self.peaks_parquet())
+    pub fn read_table(&self) -> Result<crate::report::table::PeakTable> {
+        crate::report::table::parquet::read_parquet(&self.peaks_parquet())
     }
 }

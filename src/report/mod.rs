@@ -1,32 +1,28 @@
-//! What a study produces, as files: the peak table (Parquet and CSV), the bounds' verdict,
-//! `summary.md`, charts, the manifest and the record of every case, in an output folder
-//! whose layout [`StudyFolder`] owns. Polars lives in `parquet` alone, plotters in
-//! `render` alone.
+//! What a study produces, as files, in an output folder whose layout [`StudyFolder`]
+//! owns. One folder per job:
+//!
+//! - [`table`]: the peak table filled as cases end, its statistics over random-track
+//!   samples, its files (Parquet and CSV, through polars in `table::parquet` alone);
+//! - [`verdict`]: the bounds checked on a table, the warnings, the verdict and its three
+//!   renderings (console, `--json`, `--junit`);
+//! - [`document`]: `summary.md` with its EN 1991-2 chapter, and `manifest.json`;
+//! - `chart`: what is charted, and the drawing (through plotters in `chart::render`
+//!   alone).
+//!
+//! Beside them: the folder's layout, files written whole or not at all, the record of a
+//! case, and the writing of a finished table with all of the above.
 
 pub mod atomic;
-pub mod bounds;
 #[cfg(feature = "plots")]
-pub mod charts;
-pub mod column_meta;
-pub mod en1991;
+pub mod chart;
+pub mod document;
 pub mod folder;
-pub mod manifest;
-pub mod number;
-#[cfg(feature = "tables")]
-pub mod parquet;
 pub mod record;
-#[cfg(feature = "plots")]
-pub mod render;
-pub mod rows;
-pub mod spill;
-pub mod stats;
-pub mod summary;
 pub mod table;
 pub mod verdict;
-pub mod warnings;
 #[cfg(feature = "tables")]
 pub mod write;
 
+pub use document::manifest::{self, Manifest};
 pub use folder::StudyFolder;
-pub use manifest::Manifest;
 pub use record::CaseRecord;

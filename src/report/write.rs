@@ -1,14 +1,15 @@
 //! A finished table written into its output folder: `peaks.parquet`, `peaks.csv`,
 //! `summary.md` with its charts, `manifest.json`, each whole or not at all.
 
-use super::atomic::write_text;
-use super::bounds::{Violation, check_bounds};
-use super::folder::StudyFolder;
-use super::manifest::{Manifest, MergedPart};
-use super::rows::{FilledTable, TableRows};
-use super::table::PeakTable;
-use super::warnings::{WarningNote, case_warnings, contact_loss_warning, shared_warnings};
-use super::{parquet, summary};
+use crate::report::atomic::write_text;
+use crate::report::document::manifest::{Manifest, MergedPart};
+use crate::report::folder::StudyFolder;
+use crate::report::table::PeakTable;
+use crate::report::table::rows::{FilledTable, TableRows};
+use crate::report::verdict::bounds::{Violation, check_bounds};
+use crate::report::verdict::warnings::{WarningNote, case_warnings, contact_loss_warning};
+use crate::report::{document::summary, table::parquet};
+use crate::study::shared_warnings;
 use crate::study::{Study, StudyCase, fingerprint::study_fingerprint};
 use anyhow::Result;
 
@@ -32,7 +33,7 @@ pub struct TableFacts {
 /// What was written, for the caller to report.
 #[derive(Debug)]
 pub struct Written {
-    /// The columns the report reads ([`super::rows::FilledTable::table`]); the files
+    /// The columns the report reads ([`crate::report::table::rows::FilledTable::table`]); the files
     /// have every column.
     pub table: PeakTable,
     /// The statistics over the random-track samples, for a sampled study.
@@ -57,16 +58,16 @@ pub fn write_results(
 ) -> Result<Written> {
     let filled = rows.finish(study, cases);
     // Every column, from the spill a chunk of rows at a time: the report reads fewer.
-    let meta = super::parquet::TableMetadata::of(study);
+    let meta = crate::report::table::parquet::TableMetadata::of(study);
     let chunk = |r| filled.rows(r).map_err(|e| anyhow::anyhow!("cannot read the table's spilled rows: {e}"));
     parquet::write_tables_in_chunks(folder.root(), "peaks", filled.n_rows(), &chunk, &meta)?;
     let FilledTable { table, contact_lost, solver_time_s, .. } = filled;
     // Tension under rigid contact leaves the model; a wheel off the rail under a law that
     // lets go is within it.
     let lost: std::collections::HashSet<usize> = contact_lost.into_iter().collect();
-    let stats = super::stats::statistics_table(&table, &study.columns);
+    let stats = crate::report::table::stats::statistics_table(&table, &study.columns);
     let mut violations = check_bounds(&table, study.bounds());
-    violations.extend(super::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
+    violations.extend(crate::report::verdict::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
     let en_band = summary::en_band_words(cases);
@@ -77,7 +78,7 @@ pub fn write_results(
     let contact_loss_cases = usize::from(first_lost.is_some()) + lost_cases.count();
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(contact_loss_cases, first_lost));
-    warnings.extend(super::warnings::energy_balance_warning(&table));
+    warnings.extend(crate::report::verdict::warnings::energy_balance_warning(&table));
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
@@ -88,24 +89,24 @@ pub fn write_results(
         en_band: &en_band,
         shard: facts.shard,
     };
-    let labels = super::bounds::CaseLabels::of(&table, stats.as_ref());
+    let labels = crate::report::verdict::bounds::CaseLabels::of(&table, stats.as_ref());
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations, &labels);
     let paper_rows: Vec<(usize, [f64; 7])> =
         cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1().map(|v| (row, v))).collect();
     summary_text.push_str(&summary::paper_section(&table, &paper_rows));
     summary_text.push_str(&summary::warnings_section(&warnings));
-    if let Some(en) = super::en1991::en1991_section(study, cases, &table) {
+    if let Some(en) = crate::report::document::en1991::en1991_section(study, cases, &table) {
         summary_text.push_str(&en);
     }
     match &stats {
         Some(stats) => {
-            parquet::write_named_tables(folder.root(), super::stats::STATS_STEM, stats, &meta)?;
-            summary_text.push_str(&super::stats::summary_section(stats, &study.columns));
+            parquet::write_named_tables(folder.root(), crate::report::table::stats::STATS_STEM, stats, &meta)?;
+            summary_text.push_str(&crate::report::table::stats::summary_section(stats, &study.columns));
         }
         // A folder reused by a study without samples keeps no statistics of an earlier one.
         None => {
             for ext in ["parquet", "csv"] {
-                let stale = folder.root().join(format!("{}.{ext}", super::stats::STATS_STEM));
+                let stale = folder.root().join(format!("{}.{ext}", crate::report::table::stats::STATS_STEM));
                 if stale.exists() {
                     anyhow::Context::with_context(std::fs::remove_file(&stale), || {
                         format!("cannot remove {}", stale.display())
@@ -119,12 +120,12 @@ pub fn write_results(
     }
     write_text(&folder.summary(), &summary_text)?;
     let failed = table.failed_rows();
-    let frequencies = super::table::shared_bridge_frequencies(cases);
+    let frequencies = crate::report::table::shared_bridge_frequencies(cases);
     let manifest = Manifest {
         bound_violations: violations.len(),
         bridge_n0_hz: frequencies.map(|f| f.n0_hz),
         bridge_n3_hz: frequencies.map(|f| f.n3_hz),
-        bridge_modes_in_band: super::table::shared_modes_in_band(cases)
+        bridge_modes_in_band: crate::report::table::shared_modes_in_band(cases)
             .map(|m| m.into_iter().map(|(f, z)| [f, z]).collect()),
         case_indices: facts.merged_from.is_none().then(|| cases.iter().map(|c| c.index).collect()),
         cases: cases.len(),
@@ -156,15 +157,15 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable, threads:
     use anyhow::Context;
     // A study of random-track samples charts the mean and the p95 over the samples, the
     // band between them shaded, not one line per sample.
-    let sampled = super::stats::statistics_table(table, &study.columns)
-        .map(|stats| super::stats::chart_table(&stats, &study.columns));
+    let sampled = crate::report::table::stats::statistics_table(table, &study.columns)
+        .map(|stats| crate::report::table::stats::chart_table(&stats, &study.columns));
     let drawn = match &sampled {
         Some((t, params)) => {
-            let mut drawn = super::charts::study_charts(t, params, study.bounds());
-            drawn.charts.iter_mut().for_each(|(_, c)| super::charts::shade_mean_to_p95(c));
+            let mut drawn = crate::report::chart::study_charts(t, params, study.bounds());
+            drawn.charts.iter_mut().for_each(|(_, c)| crate::report::chart::shade_mean_to_p95(c));
             drawn
         }
-        None => super::charts::study_charts(table, &study.columns, study.bounds()),
+        None => crate::report::chart::study_charts(table, &study.columns, study.bounds()),
     };
     let mut text = String::new();
     if !drawn.charts.is_empty() {
@@ -178,10 +179,9 @@ fn write_charts(folder: &StudyFolder, study: &Study, table: &PeakTable, threads:
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.clamp(1, cores)).build()?;
         pool.install(|| {
-            drawn
-                .charts
-                .par_iter()
-                .try_for_each(|(stem, chart)| super::render::write_chart(&dir.join(stem), chart).map(|_| ()))
+            drawn.charts.par_iter().try_for_each(|(stem, chart)| {
+                crate::report::chart::render::write_chart(&dir.join(stem), chart).map(|_| ())
+            })
         })?;
         for (stem, chart) in &drawn.charts {
             text.push_str(&format!("![{}](plots/{stem}.svg)\n", chart.title));

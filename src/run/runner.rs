@@ -56,7 +56,7 @@ pub fn run_cases(cases: &[StudyCase], options: RunOptions) -> Result<RunReport, 
 
 /// As [`run_cases`], handing each case's outcome to `finished` (with the case's position
 /// in `cases`) as its batch ends, in no set order, instead of holding them all: a study's
-/// outcomes need not outlive their rows ([`crate::report::rows`]).
+/// outcomes need not outlive their rows ([`crate::report::table::rows`]).
 pub fn run_cases_into(
     cases: &[StudyCase],
     options: RunOptions,

@@ -16,7 +16,7 @@ use crate::response::columns::Needs;
 use crate::solve::checks::Warning;
 use crate::solve::deck_band::BridgeFrequencies;
 use crate::solve::{BatchKey, ValidCase};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
 /// One case of a study, ready to run.
@@ -271,6 +271,20 @@ impl CaseFacts {
     pub fn paper_table1(&self) -> Option<[f64; 7]> {
         self.paper_table1_row.map(|r| crate::model::preset::PAPER_TABLE1[usize::from(r)].1)
     }
+}
+
+/// The warning texts that every one of `cases` has, word for word.
+pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
+    let Some((first, rest)) = cases.split_first() else { return HashSet::new() };
+    let mut shared: HashSet<String> = first.facts.warnings.iter().map(|w| w.to_string()).collect();
+    for c in rest {
+        if shared.is_empty() {
+            break;
+        }
+        let mine: HashSet<String> = c.facts.warnings.iter().map(|w| w.to_string()).collect();
+        shared.retain(|t| mine.contains(t));
+    }
+    shared
 }
 
 /// FNV-1a of a checked model's JSON and vtb's version: a record is reused only for the

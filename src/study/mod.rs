@@ -17,7 +17,7 @@ mod report;
 pub mod source;
 mod values;
 
-pub use case::{CaseFacts, CaseGrid, CaseNames, CaseValues, StudyCase, model_fingerprint};
+pub use case::{CaseFacts, CaseGrid, CaseNames, CaseValues, StudyCase, model_fingerprint, shared_warnings};
 pub use error::{Problem, StudyError};
 pub use file::{Bound, StudyFile};
 pub use grid::EN_INTEGRATOR;

@@ -39,7 +39,7 @@ impl WarningNote {
 }
 
 /// Each kind of warning of `cases`, in the order first met; `study_wide` are the texts
-/// every case of the study has ([`shared_warnings`] of the study's cases).
+/// every case of the study has ([`crate::study::shared_warnings`] of the study's cases).
 pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<WarningNote> {
     let shared = study_wide;
     let mut notes: Vec<WarningNote> = vec![];
@@ -63,20 +63,6 @@ pub fn case_warnings(cases: &[StudyCase], study_wide: &HashSet<String>) -> Vec<W
     notes
 }
 
-/// The warning texts that every one of `cases` has, word for word.
-pub fn shared_warnings(cases: &[StudyCase]) -> HashSet<String> {
-    let Some((first, rest)) = cases.split_first() else { return HashSet::new() };
-    let mut shared: HashSet<String> = first.facts.warnings.iter().map(|w| w.to_string()).collect();
-    for c in rest {
-        if shared.is_empty() {
-            break;
-        }
-        let mine: HashSet<String> = c.facts.warnings.iter().map(|w| w.to_string()).collect();
-        shared.retain(|t| mine.contains(t));
-    }
-    shared
-}
-
 /// The warning for the `cases` in which a wheel went into tension under rigid contact,
 /// the first of them by name; `None` when there are none. Each such row's `message` says
 /// when and where.
@@ -96,7 +82,7 @@ pub fn contact_loss_warning(cases: usize, first_case: Option<String>) -> Option<
 /// The warning for the sound rows whose energy balance is off by more than
 /// [`ENERGY_WARNING_RATIO`] (column `energy_balance_error`): their step is too coarse for
 /// the balance to close. `None` when there are none.
-pub fn energy_balance_warning(table: &super::table::PeakTable) -> Option<WarningNote> {
+pub fn energy_balance_warning(table: &crate::report::table::PeakTable) -> Option<WarningNote> {
     let errors = table.numbers("energy_balance_error")?;
     if !table.has_status() {
         return None;

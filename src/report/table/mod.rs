@@ -1,9 +1,19 @@
 //! The peaks of a study as a table: one row per case, the parameter columns first, then
 //! the peak columns of DESIGN.md section 3, then status, message and peak times.
 //!
-//! Kept as plain columns here; [`super::parquet`] alone turns it into files.
+//! Kept as plain columns here; [`parquet`] alone turns it into files. Beside it: the
+//! rows filled a case at a time as a run's cases end ([`rows`]) with what they keep out of
+//! memory ([`spill`]), the statistics table over random-track samples ([`stats`]), the
+//! columns' units and words ([`column_meta`]), numbers as people read them ([`number`]).
 
-use crate::response::CaseOutcome;
+pub mod column_meta;
+pub mod number;
+#[cfg(feature = "tables")]
+pub mod parquet;
+pub mod rows;
+pub mod spill;
+pub mod stats;
+
 use crate::response::schema::{Column, Fixed, Status};
 use crate::study::{AxisValue, CaseGrid, CaseNames, CaseValues, Param, Study, StudyCase};
 use std::borrow::Cow;
@@ -183,17 +193,6 @@ pub struct PeakTable {
 }
 
 impl PeakTable {
-    /// The table of `cases` (of `study`) with their `outcomes`, matched by case index:
-    /// `case_index`, `case`, the parameter columns, the peak columns (then one set per
-    /// extra bridge point and per vehicle of a train), `status`, `message`, the peak times
-    /// ([`super::rows::TableRows`], which a run fills as its cases end).
-    pub fn from_outcomes(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
-        let filled = super::rows::TableRows::filled_with(study, cases, outcomes).finish(study, cases);
-        // The spill of a table filled this way is a buffer, which neither fails to take a
-        // row nor to give it back.
-        filled.whole().expect("a table spilled to memory reads back")
-    }
-
     pub fn n_rows(&self) -> usize {
         self.columns.first().map_or(0, |(_, c)| c.len())
     }

@@ -2,9 +2,9 @@
 //! per combination of the other parameters, faceted and split when the lines are too many
 //! ([`study_charts`]), and the mean-to-p95 band of random-sample statistics.
 
-use super::super::column_meta::{axis_title, lowercase_first, without_unit};
-use super::super::render::{Band, Chart, Level, PeakMark, Series};
-use super::super::table::{ColumnData, PeakTable};
+use super::render::{Band, Chart, Level, PeakMark, Series};
+use crate::report::table::column_meta::{axis_title, lowercase_first, without_unit};
+use crate::report::table::{ColumnData, PeakTable};
 use crate::response::columns::PEAK_COLUMNS;
 use crate::study::Bound;
 use std::collections::{HashMap, HashSet};

@@ -3,8 +3,8 @@
 //! at, the governing train, each check against its limit with its clause, whether
 //! EN 1991-2 Figure 6.9 asks for a dynamic analysis at all, and the time integration.
 
-use super::table::PeakTable;
 use crate::model::{Case, hslm::Hslm};
+use crate::report::table::PeakTable;
 use crate::solve::deck_band::bridge_frequencies_hz;
 use crate::study::{Study, StudyCase};
 use std::fmt::Write;
@@ -51,7 +51,7 @@ const CHECKS: [Check; 4] = [
 ];
 
 /// The row of the largest value of `values` among `rows`, with the value.
-fn worst(values: &super::table::Numbers, rows: &[usize]) -> Option<(usize, f64)> {
+fn worst(values: &crate::report::table::Numbers, rows: &[usize]) -> Option<(usize, f64)> {
     rows.iter().filter_map(|&r| values.get(r).map(|v| (r, v))).max_by(|a, b| a.1.total_cmp(&b.1))
 }
 

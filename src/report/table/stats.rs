@@ -7,7 +7,7 @@
 //! (S. S. Wilks, "Determination of sample sizes for setting tolerance limits", Ann. Math.
 //! Statist. 12 (1941) 91-96): with 59 samples the sample maximum, empty below 59.
 
-use super::table::{ColumnData, PeakTable};
+use super::{ColumnData, PeakTable};
 use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, Statistic, Status};
 
 /// The column of the sample number.
@@ -45,7 +45,7 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
         ColumnData::Text(SHOWN.iter().flat_map(|&s| std::iter::repeat_n(Some(s.name().into()), n)).collect()),
     ));
     for col in PEAK_COLUMNS {
-        let parts: Vec<&super::table::Numbers> = SHOWN
+        let parts: Vec<&super::Numbers> = SHOWN
             .iter()
             .filter_map(|&statistic| stats.numbers_of(&Column::Statistic { peak: col, statistic }))
             .collect();
@@ -84,7 +84,7 @@ pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
         .collect();
     let _ = writeln!(s, "| {} |", head.join(" | "));
     let _ = writeln!(s, "|{}", "---|".repeat(head.len()));
-    let fmt = |v: Option<f64>| super::summary::fmt(v, 4);
+    let fmt = |v: Option<f64>| crate::report::document::summary::fmt(v, 4);
     let n = match stats.get(&Column::Fixed(Fixed::SampleCount)) {
         Some(ColumnData::Index(v)) => v.clone(),
         _ => vec![],

@@ -5,7 +5,7 @@
 //! that cannot be made has not been passed. A table without rows fails every bound.
 //! Failed rows are not checked here: they fail the run on their own (exit 1).
 
-use super::table::{ColumnData, Interner, PeakTable, Text};
+use crate::report::table::{ColumnData, Interner, PeakTable, Text};
 use crate::study::Bound;
 
 /// How one case is outside one bound.
@@ -152,7 +152,7 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
         for (k, b) in bounds.iter().enumerate().filter(|(_, b)| b.statistic.is_none()) {
             let value = match table.column(&b.column) {
                 None => Err(format!("the table has no column `{}`", b.column)),
-                Some(super::table::ColumnData::Number(v)) => match v.get(row) {
+                Some(crate::report::table::ColumnData::Number(v)) => match v.get(row) {
                     None => Err("the value is empty (null) in a case that ran; a response this case does not \
                                  have (a bridge column without spans, a car body of moving forces) cannot pass \
                                  a bound"

@@ -6,7 +6,7 @@
 //! [`MAX_POINTS`] is decimated for drawing by keeping each bucket's smallest and largest
 //! value ([`decimate`]), so no peak is lost. Files are written whole or not at all.
 
-use super::atomic::{with_suffix, write_atomically};
+use crate::report::atomic::{with_suffix, write_atomically};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::io::Write;
@@ -102,7 +102,7 @@ fn colour(i: usize) -> RGBColor {
     COLOURS[i % COLOURS.len()]
 }
 
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
 
 fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();

@@ -1,11 +1,12 @@
 //! Which charts vtb draws: the time histories of DESIGN.md section 3 (the paper's Figs.
 //! 5-12: car body, rail and bridge displacement and acceleration, the contact forces of
 //! the front wheel of the front bogie and the rear wheel of the rear bogie), and peak
-//! columns against a swept parameter (`sweep`). Data selection only; [`super::render`] draws.
+//! columns against a swept parameter (`sweep`). Data selection only; [`crate::report::chart::render`] draws.
 
-use super::render::{Chart, PeakMark, Series};
 use crate::response::{CasePeaks, Histories};
+use render::{Chart, PeakMark, Series};
 
+pub mod render;
 mod sweep;
 
 pub use sweep::{MAX_LINES, MAX_PARTS, StudyCharts, peak_chart, shade_mean_to_p95, study_charts};
@@ -50,8 +51,8 @@ pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) 
     if speeds.iter().all(|v| *v == speeds[0]) {
         parts.push(format!(
             "{} m/s ({} km/h)",
-            super::number::plain(speeds[0], 4),
-            super::number::plain(speeds[0] * 3.6, 4)
+            crate::report::table::number::plain(speeds[0], 4),
+            crate::report::table::number::plain(speeds[0] * 3.6, 4)
         ));
     }
     for (k, name) in columns.iter().enumerate() {
@@ -65,13 +66,13 @@ pub fn history_subtitle(cases: &[&crate::study::StudyCase], columns: &[String]) 
     }
     let rail: Vec<f64> = cases.iter().map(|c| c.facts.rail_point_m).collect();
     if rail.iter().all(|v| *v == rail[0]) {
-        parts.push(format!("rail observed at x = {} m", super::number::plain(rail[0], 4)));
+        parts.push(format!("rail observed at x = {} m", crate::report::table::number::plain(rail[0], 4)));
     }
     let bridge: Vec<Option<f64>> = cases.iter().map(|c| c.facts.bridge_point_m).collect();
     if let Some(b) = bridge[0]
         && bridge.iter().all(|v| *v == bridge[0])
     {
-        parts.push(format!("bridge at x = {} m", super::number::plain(b, 4)));
+        parts.push(format!("bridge at x = {} m", crate::report::table::number::plain(b, 4)));
     }
     parts.join("; ")
 }

@@ -1,8 +1,8 @@
 //! [`PeakTable`] to and from Parquet and CSV, through polars. Nothing else in vtb
 //! touches polars.
 
-use super::atomic::{with_suffix, write_atomically};
-use super::table::{ColumnData, Interner, Numbers, PeakTable};
+use super::{ColumnData, Interner, Numbers, PeakTable};
+use crate::report::atomic::{with_suffix, write_atomically};
 use polars::prelude::*;
 use std::path::Path;
 

@@ -3,12 +3,15 @@
 //! closing lines, `--json` on stdout and the `--junit` report are three renderings of it.
 //! Text only; the command prints and writes.
 
-use super::bounds::{Breach, CaseLabels, Violation};
-use super::table::{PeakTable, Text};
-use super::warnings::WarningNote;
+pub mod bounds;
+pub mod warnings;
+
+use crate::report::table::{PeakTable, Text};
 use crate::study::Bound;
+use bounds::{Breach, CaseLabels, Violation};
 use serde::Serialize;
 use std::io::Write;
+use warnings::WarningNote;
 
 /// Version of the `--json` document's layout (README, "Verdicts for CI").
 pub const JSON_SCHEMA: &str = "vtb-verdict/1";
@@ -94,7 +97,7 @@ impl BoundResult {
     pub fn line(&self) -> String {
         let clause = self.clause.as_deref().map_or(String::new(), |c| format!(" ({c})"));
         let worst = match (&self.worst_case, self.worst_value) {
-            (Some(c), Some(v)) => format!("{c} = {}", super::number::significant(v, 4)),
+            (Some(c), Some(v)) => format!("{c} = {}", crate::report::table::number::significant(v, 4)),
             (Some(c), None) => format!("{c}: {}", self.worst_missing.as_deref().unwrap_or("no value")),
             (None, _) => "no value to check".into(),
         };

@@ -1,7 +1,7 @@
 //! `summary.md`: the Table-1 layout for a few cases, extremes for many, and the bounds.
 
-use super::bounds::{CaseLabels, Violation};
-use super::table::PeakTable;
+use crate::report::table::PeakTable;
+use crate::report::verdict::bounds::{CaseLabels, Violation};
 use crate::response::schema::{Column, Fixed, PEAK_COLUMNS};
 use crate::study::Bound;
 use std::fmt::Write;
@@ -92,7 +92,7 @@ pub fn peak_window_words(cases: &[crate::study::StudyCase]) -> String {
 
 /// A peak for people: `digits` significant digits, `-` for none.
 pub fn fmt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("-".into(), |v| super::number::significant(v, digits))
+    v.map_or("-".into(), |v| crate::report::table::number::significant(v, digits))
 }
 
 /// The summary as Markdown: the header, the peaks (every case as a column for a few
@@ -160,13 +160,13 @@ fn case_columns(table: &PeakTable) -> String {
     let _ = writeln!(s, "| response | {} |", table.case_labels().join(" | "));
     let _ = writeln!(s, "|---|{}", "---|".repeat(n));
     for col in PEAK_COLUMNS {
-        let values = table.numbers(col.name).unwrap_or(&super::table::NO_NUMBERS);
+        let values = table.numbers(col.name).unwrap_or(&crate::report::table::NO_NUMBERS);
         let cells: Vec<String> = (0..n).map(|i| fmt(values.get(i), col.digits)).collect();
         let _ = writeln!(s, "| {} | {} |", col.label, cells.join(" | "));
     }
     let (from, to) = (
-        table.numbers(Fixed::WindowStart.name()).unwrap_or(&super::table::NO_NUMBERS),
-        table.numbers(Fixed::WindowEnd.name()).unwrap_or(&super::table::NO_NUMBERS),
+        table.numbers(Fixed::WindowStart.name()).unwrap_or(&crate::report::table::NO_NUMBERS),
+        table.numbers(Fixed::WindowEnd.name()).unwrap_or(&crate::report::table::NO_NUMBERS),
     );
     let cells: Vec<String> = (0..n)
         .map(|i| match (from.get(i), to.get(i)) {
@@ -182,7 +182,7 @@ fn case_columns(table: &PeakTable) -> String {
 fn extremes(table: &PeakTable) -> String {
     let mut s = "| response | largest | case | smallest | case |\n|---|---|---|---|---|\n".to_string();
     for col in PEAK_COLUMNS {
-        let values = table.numbers(col.name).unwrap_or(&super::table::NO_NUMBERS);
+        let values = table.numbers(col.name).unwrap_or(&crate::report::table::NO_NUMBERS);
         let pick = |better: fn(f64, f64) -> bool| {
             values.iter().enumerate().filter_map(|(i, v)| v.map(|v| (i, v))).fold(
                 None,
@@ -216,7 +216,7 @@ fn bounds_section(bounds: &[Bound], violations: &[Violation], labels: &CaseLabel
         let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).map_or("-".into(), |v| {
             let case = labels.case(v).map_or(String::new(), |c| format!(" (case {c})"));
             match v.value() {
-                Some(x) => format!("{}{case}", super::number::significant(x, 4)),
+                Some(x) => format!("{}{case}", crate::report::table::number::significant(x, 4)),
                 None => format!("no value{case}"),
             }
         });
@@ -247,9 +247,9 @@ fn describe(table: &PeakTable, i: usize) -> String {
             break;
         }
         let v = match table.column(name) {
-            Some(super::table::ColumnData::Number(v)) => v.get(i).map(|x| format!("{x}")),
-            Some(super::table::ColumnData::Text(v)) => v[i].as_deref().map(str::to_string),
-            Some(super::table::ColumnData::Values { values, words }) => match values.get(i) {
+            Some(crate::report::table::ColumnData::Number(v)) => v.get(i).map(|x| format!("{x}")),
+            Some(crate::report::table::ColumnData::Text(v)) => v[i].as_deref().map(str::to_string),
+            Some(crate::report::table::ColumnData::Values { values, words }) => match values.get(i) {
                 Some(crate::study::AxisValue::Number(x)) if !words => Some(format!("{x}")),
                 Some(v) if *words => Some(v.to_string()),
                 _ => None,
@@ -282,7 +282,7 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
     for (k, name) in PAPER_TABLE1_COLUMNS.iter().enumerate() {
         let col = crate::response::schema::peak_column(name);
         let (label, digits) = col.map_or((*name, 4), |c| (c.label, c.digits));
-        let values = table.numbers(name).unwrap_or(&super::table::NO_NUMBERS);
+        let values = table.numbers(name).unwrap_or(&crate::report::table::NO_NUMBERS);
         let cells: Vec<String> = rows
             .iter()
             .map(|(r, paper)| {
@@ -290,11 +290,11 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
                 match values.get(*r) {
                     Some(v) => format!(
                         "{} | {} | {:+.1} %",
-                        super::number::significant(want, 4),
-                        super::number::significant(v, digits),
+                        crate::report::table::number::significant(want, 4),
+                        crate::report::table::number::significant(v, digits),
                         100.0 * (v - want) / want
                     ),
-                    None => format!("{} | - | -", super::number::significant(want, 4)),
+                    None => format!("{} | - | -", crate::report::table::number::significant(want, 4)),
                 }
             })
             .collect();
@@ -304,7 +304,7 @@ pub fn paper_section(table: &PeakTable, rows: &[(usize, [f64; 7])]) -> String {
 }
 
 /// Each kind of warning once: its words, and which cases it concerns.
-pub fn warnings_section(notes: &[super::warnings::WarningNote]) -> String {
+pub fn warnings_section(notes: &[crate::report::verdict::warnings::WarningNote]) -> String {
     if notes.is_empty() {
         return String::new();
     }

@@ -13,7 +13,7 @@
 
 use super::number::round_time_s;
 use super::spill::{RowAt, RowSpill};
-use super::table::{ColumnData, Interner, Numbers, PeakTable, Text};
+use super::{ColumnData, Interner, Numbers, PeakTable, Text};
 use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, POINT_SIGNALS, Status, VEHICLE_SIGNALS};
 use crate::response::{CaseOutcome, CasePeaks};
 use crate::study::{Study, StudyCase};
@@ -289,7 +289,7 @@ impl TableRows {
         let n = cases.len();
         Self {
             rows: RowIndex::of(cases),
-            study_wide: super::warnings::shared_warnings(&study.cases),
+            study_wide: crate::study::shared_warnings(&study.cases),
             peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + 2],
             spill,
             spilled: vec![None; n],
@@ -366,8 +366,8 @@ impl TableRows {
             (Fixed::Case.name().into(), Held(ColumnData::Names(crate::study::CaseNames::of(&grid)))),
         ];
         let held = |(name, data): (String, ColumnData)| (name, Held(data));
-        columns.extend(super::table::parameter_columns(study, cases, &grid).into_iter().map(held));
-        columns.extend(super::table::frequency_columns(cases).into_iter().map(held));
+        columns.extend(super::parameter_columns(study, cases, &grid).into_iter().map(held));
+        columns.extend(super::frequency_columns(cases).into_iter().map(held));
         let mut peaks = self.peaks.into_iter();
         for col in PEAK_COLUMNS {
             columns.push((col.name.into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
@@ -471,6 +471,19 @@ fn read_spilled(
         }
     }
     Ok(columns)
+}
+
+impl PeakTable {
+    /// The table of `cases` (of `study`) with their `outcomes`, matched by case index:
+    /// `case_index`, `case`, the parameter columns, the peak columns (then one set per
+    /// extra bridge point and per vehicle of a train), `status`, `message`, the peak times
+    /// ([`TableRows`], which a run fills as its cases end).
+    pub fn from_outcomes(study: &Study, cases: &[StudyCase], outcomes: &[CaseOutcome]) -> Self {
+        let filled = TableRows::filled_with(study, cases, outcomes).finish(study, cases);
+        // The spill of a table filled this way is a buffer, which neither fails to take a
+        // row nor to give it back.
+        filled.whole().expect("a table spilled to memory reads back")
+    }
 }
 
 impl FilledTable {
