@@ -12,20 +12,23 @@
 //! solved by Newmark's method, one Sherman-Morrison-Woodbury step per time step around
 //! the constant factor of the track-bridge matrix.
 //!
-//! Module map, lowest first; each folder imports only folders above it in this list
-//! (`tests/layering.rs` holds the code to it):
+//! Module map, lowest first; each folder imports only folders above it in this list, and
+//! inside a folder no two files import each other around a circle (`tests/layering.rs`
+//! holds the code to both):
 //! - [`linalg`]: skyline matrices and their `L D Lᵀ`. [`signal`]: zero-phase band-limiting
-//!   of histories (the EN deck-acceleration band). [`cli`]: the command line's arguments.
+//!   of histories.
 //! - [`model`]: the case as plain data (vehicle, train, track, layout, irregularities,
 //!   observation, run settings), each part checking its own values; typed parameter paths.
-//! - [`response`]: what a case produces: peaks taken as the run goes, histories, the peak
-//!   columns, a case's outcome.
+//! - [`response`]: what a case produces: peaks taken as the run goes, histories, a case's
+//!   outcome, and the column schema every table is made of.
 //! - [`multibody`]: rigid bodies, suspensions and wheels built from the vehicle data.
-//!   [`fe`]: shape functions, element matrices, mesh, DOF map, assembly.
-//! - [`solve`]: the physics checks, Newmark, the coupled step, the time loop.
-//! - [`study`]: the study-file compiler: a file to its checked cases, each problem located.
-//! - [`report`]: the output folder: tables, bounds, summary, charts, manifest, records.
+//!   [`fe`]: shape functions, element matrices, mesh, DOF map, assembly, beam modes.
+//! - [`solve`]: the physics checks, the integrators, the coupled step, the time loop.
+//! - [`study`]: the study-file compiler: a file to its design and its checked cases, each
+//!   problem located.
+//! - [`report`]: the output folder: the table, the verdict, the documents, the charts.
 //! - [`run`]: the parallel runner, its journal and resume, shards, Slurm job arrays.
+//! - [`cli`]: the command line's arguments.
 //! - `app`: one function per command, exit codes.
 
 #[cfg(all(feature = "tables", feature = "plots"))]

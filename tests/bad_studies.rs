@@ -5,8 +5,8 @@
 //! lines name: the file, line and column of the place to edit, and what is wrong.
 //! Reference: the files' own stated expectations (written for each mistake by hand).
 
+mod common;
 use std::path::Path;
-use std::process::Command;
 
 #[test]
 fn every_bad_study_is_refused_with_its_message() {
@@ -23,7 +23,7 @@ fn every_bad_study_is_refused_with_its_message() {
         let text = std::fs::read_to_string(file).unwrap();
         let expected: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("# expect: ")).collect();
         assert!(!expected.is_empty(), "{} says what it expects", file.display());
-        let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
+        let o = common::bin::command()
             .args(["run", file.to_str().unwrap(), "--dry-run"])
             .current_dir(&dir)
             .output()

@@ -8,18 +8,11 @@
 //! Reference: README, "Verdicts for CI" (the JSON schema, the JUnit layout).
 
 mod common;
+use common::bin::{code, vtb};
 
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn vtb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).env_remove("SLURM_ARRAY_TASK_ID").output().expect("vtb runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
-}
+use std::process::Output;
 
 fn err(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

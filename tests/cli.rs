@@ -1,12 +1,10 @@
 //! The `vtb` binary on a tiny study: exit codes, files, Parquet read back, threads.
 
+mod common;
+use common::bin::{code, vtb};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn vtb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().expect("vtb runs")
-}
+use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("vtb-cli-{}-{name}", std::process::id()));
@@ -39,10 +37,6 @@ fn write_study(dir: &Path, bridge_max: f64) -> PathBuf {
     let p = dir.join("tiny.toml");
     std::fs::write(&p, TINY.replace("BRIDGE_MAX", &bridge_max.to_string())).unwrap();
     p
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
 }
 
 #[test]
@@ -186,12 +180,8 @@ fn progress_bar_on_a_terminal_only() {
     // A real pseudo-terminal through util-linux `script`: the bar is drawn there...
     let dir = scratch("tty");
     let study = write_study(&dir, 10.0);
-    let cmd = format!(
-        "{} run {} --out {} --threads 1",
-        env!("CARGO_BIN_EXE_vtb"),
-        study.display(),
-        dir.join("out-tty").display()
-    );
+    let cmd =
+        format!("{} run {} --out {} --threads 1", common::bin::VTB, study.display(), dir.join("out-tty").display());
     let o =
         Command::new("script").args(["-qfec", &cmd, "/dev/null"]).env("TERM", "xterm").output().expect("script runs");
     let tty = String::from_utf8_lossy(&o.stdout);
@@ -216,7 +206,7 @@ fn a_reader_that_stops_early_ends_vtb_without_a_panic() {
             .replace("BRIDGE_MAX", "10.0"),
     )
     .unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_vtb"))
+    let mut child = common::bin::command()
         .args(["run", study.to_str().unwrap(), "--dry-run", "--quiet"])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())

@@ -3,7 +3,6 @@
 mod common;
 
 use std::collections::HashMap;
-use std::process::Command;
 
 /// The rows of a `peaks.csv` as column -> text (no quoted commas in these tables).
 fn read_csv(path: &std::path::Path) -> Vec<HashMap<String, String>> {
@@ -23,7 +22,7 @@ fn read_csv(path: &std::path::Path) -> Vec<HashMap<String, String>> {
 #[test]
 fn every_train_resonates_where_theory_says() {
     let out = common::scratch("en1991", "study");
-    let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
+    let o = common::bin::command()
         .args(["run", "studies/en1991-hslm.toml", "--quiet", "--out"])
         .arg(&out)
         .output()

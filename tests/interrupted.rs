@@ -37,7 +37,7 @@ fn study(dir: &Path) -> PathBuf {
 }
 
 fn run(study: &Path, out: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb"))
+    common::bin::command()
         .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .args(extra)
         .output()
@@ -45,7 +45,7 @@ fn run(study: &Path, out: &Path, extra: &[&str]) -> Output {
 }
 
 fn spawn(study: &Path, out: &Path, extra: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_vtb"))
+    common::bin::command()
         .args(["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--threads", "1"])
         .args(extra)
         .stderr(std::process::Stdio::piped())

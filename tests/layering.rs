@@ -4,7 +4,9 @@
 //! groups included) and draws an arrow from the file's folder (or root file: `cli`,
 //! `signal`) to the folder it names. Fails on any cycle between folders, and on any
 //! arrow that points up the layer list below, which is the architecture in one place:
-//! a folder may use what stands below it, never what stands above.
+//! a folder may use what stands below it, never what stands above. Inside every folder
+//! the same holds for its parts (its files and sub-folders, `mod.rs` aside): no two of
+//! them import each other, directly or around a circle.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -168,4 +170,138 @@ fn imports_point_down_the_layers() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The module path of a file of `src/`: `report/table/rows.rs` -> `[report, table, rows]`,
+/// `report/table/mod.rs` -> `[report, table]`.
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).expect("a file of src/");
+    let mut parts: Vec<String> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+    let last = parts.pop().unwrap_or_default();
+    let stem = last.trim_end_matches(".rs");
+    if stem != "mod" && stem != "lib" {
+        parts.push(stem.to_string());
+    }
+    parts
+}
+
+/// Every module path that `text` (the code of `module`, its tests left out) names:
+/// `crate::a::b`, `super::b` and `self::b`, made absolute (a `mod.rs` is its folder's
+/// module, so `super` from it and from a file beside it lead to different places).
+fn named_paths(module: &[String], text: &str) -> Vec<Vec<String>> {
+    let code = text.split("#[cfg(test)]").next().unwrap_or(text);
+    let code: String = code.lines().filter(|l| !l.trim_start().starts_with("//")).collect::<Vec<_>>().join("\n");
+    let ident = |s: &str| s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect::<String>();
+    let mut out = vec![];
+    for (at, _) in code.char_indices() {
+        let rest = &code[at..];
+        let Some(head) = ["crate::", "super::", "self::"].into_iter().find(|h| rest.starts_with(h)) else { continue };
+        let before = code[..at].chars().next_back();
+        if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
+            continue;
+        }
+        let mut path = module.to_vec();
+        match head {
+            "crate::" => path.clear(),
+            "super::" => {
+                path.pop();
+            }
+            _ => {}
+        }
+        // The path's names, up to the first piece that is more than a name.
+        let mut names = vec![];
+        for piece in rest[head.len()..].split("::") {
+            let name = ident(piece);
+            let whole = name.len() == piece.len();
+            if !name.is_empty() {
+                names.push(name);
+            }
+            if !whole {
+                break;
+            }
+        }
+        let mut names = names.into_iter().peekable();
+        while names.peek().is_some_and(|s| s == "super") {
+            path.pop();
+            names.next();
+        }
+        path.extend(names);
+        out.push(path);
+    }
+    out
+}
+
+/// For folder `folder` of `src/`: an arrow between two of its parts (its files but
+/// `mod.rs`, and its sub-folders) when code in the first names the second.
+fn part_arrows(src: &Path, folder: &[String], files: &[PathBuf]) -> BTreeMap<String, BTreeSet<String>> {
+    let mut graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let parts: BTreeSet<String> = files
+        .iter()
+        .map(|f| module_of(src, f))
+        .filter(|m| m.len() > folder.len() && m.starts_with(folder))
+        .map(|m| m[folder.len()].clone())
+        .collect();
+    for f in files {
+        let module = module_of(src, f);
+        if module.len() <= folder.len() || !module.starts_with(folder) {
+            continue;
+        }
+        let from = module[folder.len()].clone();
+        let text = std::fs::read_to_string(f).expect("a source file is text");
+        let targets = graph.entry(from.clone()).or_default();
+        for path in named_paths(&module, &text) {
+            if path.len() > folder.len() && path.starts_with(folder) {
+                let to = &path[folder.len()];
+                if *to != from && parts.contains(to) {
+                    targets.insert(to.clone());
+                }
+            }
+        }
+    }
+    graph
+}
+
+#[test]
+fn the_part_scanner_makes_paths_absolute() {
+    let module: Vec<String> = ["report", "table", "rows"].map(String::from).into();
+    let paths = named_paths(
+        &module,
+        "use super::spill::RowAt;\nuse crate::report::verdict::bounds::X;\nlet y = self::inner::f();\nuse super::super::atomic;",
+    );
+    let want: Vec<Vec<String>> = [
+        vec!["report", "table", "spill", "RowAt"],
+        vec!["report", "verdict", "bounds", "X"],
+        vec!["report", "table", "rows", "inner", "f"],
+        vec!["report", "atomic"],
+    ]
+    .iter()
+    .map(|p| p.iter().map(|s| s.to_string()).collect())
+    .collect();
+    assert_eq!(paths, want);
+}
+
+/// Inside every folder too, no two files (or sub-folders) import each other, directly
+/// or around a circle: each folder is a stack of its parts.
+#[test]
+fn no_import_cycle_inside_a_folder() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = vec![];
+    rust_files(&src, &mut files);
+    let mut folders: BTreeSet<Vec<String>> = BTreeSet::new();
+    for f in &files {
+        let mut m = module_of(&src, f);
+        m.pop();
+        while !m.is_empty() {
+            folders.insert(m.clone());
+            m.pop();
+        }
+    }
+    assert!(folders.contains(&vec!["report".to_string(), "table".to_string()]), "{folders:?}");
+    let mut cycles = vec![];
+    for folder in &folders {
+        if let Some(cycle) = find_cycle(&part_arrows(&src, folder, &files)) {
+            cycles.push(format!("in src/{}/: {}", folder.join("/"), cycle.join(" -> ")));
+        }
+    }
+    assert!(cycles.is_empty(), "parts of a folder import each other in a cycle:\n{}", cycles.join("\n"));
 }

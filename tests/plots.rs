@@ -10,7 +10,7 @@ mod common;
 
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use vtb::report::chart::render::{self, Chart, HEIGHT_PX, PeakMark, Series, WIDTH_PX};
 
 const REST: &str = r#"
@@ -34,8 +34,9 @@ fn scratch(name: &str) -> PathBuf {
     common::scratch("plots", name)
 }
 
+/// `vtb <args>`, which must pass or fail on its bounds alone.
 fn vtb(args: &[&str]) -> Output {
-    let o = Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().unwrap();
+    let o = common::bin::vtb(args);
     assert!(matches!(o.status.code(), Some(0 | 3)), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
     o
 }
@@ -200,7 +201,7 @@ fn run_charts_its_swept_axis_and_plot_draws_bounds() {
     let plot = |extra: &[&str]| {
         let mut args = vec!["plot", table.to_str().unwrap(), "--x", "speed_ms", "--y", "bridge_acc_ms2"];
         args.extend_from_slice(extra);
-        Command::new(env!("CARGO_BIN_EXE_vtb")).args(&args).output().unwrap()
+        common::bin::command().args(&args).output().unwrap()
     };
     let o = plot(&[]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));

@@ -2,8 +2,6 @@
 
 mod common;
 
-use std::process::Command;
-
 const STUDY: &str = r#"
 name = "random-small"
 [base]
@@ -41,7 +39,7 @@ fn fields(line: &str) -> Vec<String> {
 }
 
 fn run(dir: &std::path::Path, threads: &str) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb"))
+    common::bin::command()
         .args(["run", dir.join("s.toml").to_str().unwrap(), "--quiet", "--threads", threads, "--out"])
         .arg(dir.join(format!("out{threads}")))
         .output()
@@ -62,7 +60,7 @@ fn samples_statistics_and_a_bound_on_a_statistic() {
     let stderr = String::from_utf8_lossy(&two.stderr);
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.starts_with("verdict: FAIL (bounds) (exit 3)"), "{stderr}");
-    let check = Command::new(env!("CARGO_BIN_EXE_vtb"))
+    let check = common::bin::command()
         .args([
             "check",
             dir.join("out2/peaks.parquet").to_str().unwrap(),
@@ -109,7 +107,7 @@ fn profile_writes_the_case_s_profile() {
     let dir = common::scratch("random", "profile");
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
     let out = dir.join("p/case3.csv");
-    let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
+    let o = common::bin::command()
         .args(["profile", dir.join("s.toml").to_str().unwrap(), "--case", "3", "--out"])
         .arg(&out)
         .output()

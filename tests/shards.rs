@@ -5,9 +5,10 @@
 //! TEST GOAL: real `vtb` processes and files. Reference: the one-machine run of the study.
 
 mod common;
+use common::bin::vtb;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use vtb::study::Study;
 
 const REST: &str = r#"
@@ -25,10 +26,6 @@ fn study_text() -> String {
 
 fn scratch(name: &str) -> PathBuf {
     common::scratch("shards", name)
-}
-
-fn vtb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).env_remove("SLURM_ARRAY_TASK_ID").output().unwrap()
 }
 
 fn run_shards(study: &Path, dir: &Path, n: usize) -> Vec<String> {
@@ -75,7 +72,7 @@ fn slurm_array_environment_selects_the_shard() {
     let dir = scratch("env");
     let study = dir.join("shards.toml");
     std::fs::write(&study, study_text()).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_vtb"))
+    let o = common::bin::command()
         .args(["run", study.to_str().unwrap(), "--dry-run"])
         .env("SLURM_ARRAY_TASK_ID", "1")
         .env("SLURM_ARRAY_TASK_COUNT", "3")

@@ -9,6 +9,7 @@
 //! `cargo test --release --test slurm -- --ignored` with SLURM_CONF set.
 
 mod common;
+use common::bin::vtb;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -32,10 +33,6 @@ fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn vtb(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().unwrap()
 }
 
 /// The job's state, or `None` once Slurm has forgotten it.

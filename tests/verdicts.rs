@@ -9,23 +9,12 @@
 //! input or I/O, 3 a bound exceeded or uncheckable).
 
 mod common;
+use common::bin::{code, vtb, vtb_env};
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use vtb::report::table::ColumnData;
 use vtb::report::table::parquet::{read_parquet, write_tables};
-
-fn vtb(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).output().expect("vtb runs")
-}
-
-fn vtb_env(args: &[&str], env: &[(&str, &str)]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vtb")).args(args).envs(env.iter().copied()).output().expect("vtb runs")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
-}
 
 fn err(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

@@ -101,7 +101,7 @@ pub fn write_results(
     match &stats {
         Some(stats) => {
             parquet::write_named_tables(folder.root(), crate::report::table::stats::STATS_STEM, stats, &meta)?;
-            summary_text.push_str(&crate::report::table::stats::summary_section(stats, &study.columns));
+            summary_text.push_str(&summary::statistics_section(stats, &study.columns));
         }
         // A folder reused by a study without samples keeps no statistics of an earlier one.
         None => {

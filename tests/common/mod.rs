@@ -1,6 +1,9 @@
 //! Cases shared by the verification tests.
 #![allow(dead_code)]
 
+#[cfg(all(feature = "tables", feature = "plots"))]
+pub mod bin;
+
 use vtb::model::layout::{Layout, Span};
 use vtb::model::preset;
 use vtb::model::section::BeamSection;

@@ -1,8 +1,8 @@
 //! `summary.md`: the Table-1 layout for a few cases, extremes for many, and the bounds.
 
-use crate::report::table::PeakTable;
+use crate::report::table::{ColumnData, PeakTable};
 use crate::report::verdict::bounds::{CaseLabels, Violation};
-use crate::response::schema::{Column, Fixed, PEAK_COLUMNS};
+use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, Statistic};
 use crate::study::Bound;
 use std::fmt::Write;
 
@@ -93,6 +93,62 @@ pub fn peak_window_words(cases: &[crate::study::StudyCase]) -> String {
 /// A peak for people: `digits` significant digits, `-` for none.
 pub fn fmt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| crate::report::table::number::significant(v, digits))
+}
+
+/// The summary's section: per combination of the other parameters, n and mean / p95 /
+/// 95 % bound of p95 of the main columns.
+pub fn statistics_section(stats: &PeakTable, parameters: &[String]) -> String {
+    use std::fmt::Write;
+    let others: Vec<&String> = parameters.iter().filter(|p| *p != crate::report::table::stats::SAMPLE).collect();
+    let mut s = String::from(
+        "\n## Statistics over the random-track samples\n\nPer combination of the other parameters \
+         (`stats.parquet`, `stats.csv` hold every column): mean / p95 / the one-sided 95 % upper bound of p95 \
+         from the order statistics (Wilks; the sample maximum with 59 samples, `-` with fewer).\n\n",
+    );
+    let shown: Vec<&str> = PEAK_COLUMNS
+        .iter()
+        .filter(|c| c.sample_summary)
+        .filter(|&peak| {
+            let mean = Column::Statistic { peak, statistic: Statistic::Mean };
+            stats.numbers_of(&mean).is_some_and(|v| v.iter().any(|x| x.is_some()))
+        })
+        .map(|c| c.name)
+        .collect();
+    let head: Vec<String> = others
+        .iter()
+        .map(|p| p.to_string())
+        .chain(["n".to_string()])
+        .chain(shown.iter().map(|c| c.to_string()))
+        .collect();
+    let _ = writeln!(s, "| {} |", head.join(" | "));
+    let _ = writeln!(s, "|{}", "---|".repeat(head.len()));
+    let fmt = |v: Option<f64>| fmt(v, 4);
+    let n = match stats.get(&Column::Fixed(Fixed::SampleCount)) {
+        Some(ColumnData::Index(v)) => v.clone(),
+        _ => vec![],
+    };
+    for r in 0..stats.n_rows() {
+        let mut cells: Vec<String> = others
+            .iter()
+            .map(|p| match stats.column(p) {
+                Some(ColumnData::Number(v)) => v.get(r).map_or("-".to_string(), |x| x.to_string()),
+                Some(ColumnData::Text(v)) => v[r].as_deref().unwrap_or_default().to_string(),
+                _ => String::new(),
+            })
+            .collect();
+        cells.push(n.get(r).map_or(String::new(), |n| n.to_string()));
+        for c in &shown {
+            let get = |stat: Statistic| stats.numbers(&format!("{c}_{}", stat.name())).and_then(|v| v.get(r));
+            cells.push(format!(
+                "{} / {} / {}",
+                fmt(get(Statistic::Mean)),
+                fmt(get(Statistic::P95)),
+                fmt(get(Statistic::P95Upper95))
+            ));
+        }
+        let _ = writeln!(s, "| {} |", cells.join(" | "));
+    }
+    s
 }
 
 /// The summary as Markdown: the header, the peaks (every case as a column for a few

@@ -57,62 +57,6 @@ pub fn chart_table(stats: &PeakTable, parameters: &[String]) -> (PeakTable, Vec<
     (PeakTable { columns }, params)
 }
 
-/// The summary's section: per combination of the other parameters, n and mean / p95 /
-/// 95 % bound of p95 of the main columns.
-pub fn summary_section(stats: &PeakTable, parameters: &[String]) -> String {
-    use std::fmt::Write;
-    let others: Vec<&String> = parameters.iter().filter(|p| *p != SAMPLE).collect();
-    let mut s = String::from(
-        "\n## Statistics over the random-track samples\n\nPer combination of the other parameters \
-         (`stats.parquet`, `stats.csv` hold every column): mean / p95 / the one-sided 95 % upper bound of p95 \
-         from the order statistics (Wilks; the sample maximum with 59 samples, `-` with fewer).\n\n",
-    );
-    let shown: Vec<&str> = PEAK_COLUMNS
-        .iter()
-        .filter(|c| c.sample_summary)
-        .filter(|&peak| {
-            let mean = Column::Statistic { peak, statistic: Statistic::Mean };
-            stats.numbers_of(&mean).is_some_and(|v| v.iter().any(|x| x.is_some()))
-        })
-        .map(|c| c.name)
-        .collect();
-    let head: Vec<String> = others
-        .iter()
-        .map(|p| p.to_string())
-        .chain(["n".to_string()])
-        .chain(shown.iter().map(|c| c.to_string()))
-        .collect();
-    let _ = writeln!(s, "| {} |", head.join(" | "));
-    let _ = writeln!(s, "|{}", "---|".repeat(head.len()));
-    let fmt = |v: Option<f64>| crate::report::document::summary::fmt(v, 4);
-    let n = match stats.get(&Column::Fixed(Fixed::SampleCount)) {
-        Some(ColumnData::Index(v)) => v.clone(),
-        _ => vec![],
-    };
-    for r in 0..stats.n_rows() {
-        let mut cells: Vec<String> = others
-            .iter()
-            .map(|p| match stats.column(p) {
-                Some(ColumnData::Number(v)) => v.get(r).map_or("-".to_string(), |x| x.to_string()),
-                Some(ColumnData::Text(v)) => v[r].as_deref().unwrap_or_default().to_string(),
-                _ => String::new(),
-            })
-            .collect();
-        cells.push(n.get(r).map_or(String::new(), |n| n.to_string()));
-        for c in &shown {
-            let get = |stat: Statistic| stats.numbers(&format!("{c}_{}", stat.name())).and_then(|v| v.get(r));
-            cells.push(format!(
-                "{} / {} / {}",
-                fmt(get(Statistic::Mean)),
-                fmt(get(Statistic::P95)),
-                fmt(get(Statistic::P95Upper95))
-            ));
-        }
-        let _ = writeln!(s, "| {} |", cells.join(" | "));
-    }
-    s
-}
-
 /// The statistics of one column over the rows of a group.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Statistics {
