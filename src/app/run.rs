@@ -2,6 +2,7 @@
 
 use super::{EXIT_INTERRUPTED, EXIT_OK, create_out_dir, load, lock_folder, write_results};
 use crate::report::table::rows::TableRows;
+use crate::report::verdict::warnings::WarningNote;
 use crate::report::write::TableFacts;
 use crate::report::{StudyFolder, atomic::discard, atomic::write_atomically, folder::FINISHED_FILES};
 use crate::run::{journal, runner};
@@ -71,39 +72,13 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     let n_threads = thread_count(args.threads)?;
     let study = load(path, args.verdict.quiet)?;
     let shard = shard_of(args.shard, args.verdict.quiet)?;
-    // The study's own cases, borrowed (a copy would hold every case twice at the
-    // 100,000-case limit); a shard's are its own.
-    let cases: Cow<[StudyCase]> = match shard {
-        Some((i, n)) => Cow::Owned(crate::run::shard::shard_cases(&study, i, n)),
-        None => Cow::Borrowed(&study.cases),
-    };
-    if let Some((i, n)) = shard
-        && cases.is_empty()
-    {
-        bail!(
-            "shard {i}/{n} of {}: the study has {} cases, so this shard has none; use at most {} shards",
-            path.display(),
-            study.cases.len(),
-            study.cases.len()
-        );
-    }
+    let cases = cases_of(path, &study, shard)?;
     if args.dry_run {
-        if args.verdict.json || args.verdict.junit.is_some() {
-            bail!("--dry-run runs nothing, so there is no verdict for --json or --junit: leave them out");
-        }
-        print_dry_run(&study, &cases, shard);
-        return Ok(ExitCode::from(EXIT_OK));
+        return dry_run(&study, &cases, shard, &args.verdict);
     }
     let default_folder = StudyFolder::default_for(&study.name, shard);
     let folder = args.out.map_or_else(|| default_folder.clone(), StudyFolder::new);
-    create_out_dir(folder.root())?;
-    let (_lock, lock_warning) = lock_folder(folder.root())?;
-    // The folder never shows an older run's table as if it were this run's, nor the
-    // temporary files of a run killed while writing.
-    for name in FINISHED_FILES {
-        let file = folder.root().join(name);
-        discard(&file).with_context(|| format!("cannot replace {}", file.display()))?;
-    }
+    let (_lock, lock_warning) = open_folder(&folder)?;
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
         .with_context(|| format!("cannot record progress in {}", folder.progress_dir().display()))?;
@@ -142,42 +117,10 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         }
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
-    let facts = TableFacts {
-        study_file: path.display().to_string(),
-        started_unix_s: started.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
-        wall_s,
-        threads: n_threads,
-        charts: shard.is_none(),
-        shard,
-        resumed_cases: Some(resumed_cases),
-        merged_from: None,
-    };
+    let facts = TableFacts::of_run(path, started, wall_s, n_threads, shard, resumed_cases);
     let rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
-    // Every outcome exactly as computed, in the cases' order: the part a merge reads, and
-    // what `--resume` on a finished run reuses. Copied from the journal, which holds
-    // each case's record as it was written when the case ended.
-    let mut unrecorded = 0;
-    write_atomically(&folder.outcomes(), |w| {
-        unrecorded = journal.copy_records(cases.iter().map(|c| c.index), w)?;
-        if cases.is_empty() {
-            w.write_all(b"\n")?;
-        }
-        Ok(())
-    })?;
-    let journal_warning =
-        resume_error.or(report.journal_error).map(|e| crate::report::verdict::warnings::WarningNote {
-            kind: "journal".into(),
-            text: match unrecorded {
-                0 => format!("{e}: an interruption now would lose finished cases"),
-                n => format!(
-                    "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them: `--resume` would run them \
-                 again, and `vtb merge` refuses this folder as a part"
-                ),
-            },
-            cases: 0,
-            first_case: String::new(),
-            every_case: false,
-        });
+    let unrecorded = write_outcomes(&folder, &journal, &cases)?;
+    let journal_warning = resume_error.or(report.journal_error).map(|e| journal_warning(&e, unrecorded));
     if !args.verdict.quiet {
         eprintln!(
             "{}: {} cases in {wall_s:.2} s ({:.1} cases/s) -> {}",
@@ -196,22 +139,100 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         &args.verdict,
         journal_warning.into_iter().chain(lock_warning).collect(),
     )?;
-    // The table is written: the progress records have served. One that cannot be removed
-    // is a warning (a later --resume would reuse its cases), not a failed run.
-    if let Err(e) = journal::clear(&folder) {
-        let note = crate::report::verdict::warnings::WarningNote {
-            kind: "journal".into(),
-            text: format!("cannot remove {}: {e}", folder.progress_dir().display()),
-            cases: 0,
-            first_case: String::new(),
-            every_case: false,
-        };
-        if !args.verdict.quiet {
-            eprintln!("warning: {}", note.line());
-        }
+    if let Some(note) = clear_journal(&folder, args.verdict.quiet) {
         verdict.add_warning(&note);
     }
     super::report_verdict(verdict, &args.verdict, wall_s)
+}
+
+/// `--dry-run`: the cases listed, nothing run (and so no verdict to give).
+fn dry_run(
+    study: &Study,
+    cases: &[StudyCase],
+    shard: Option<(usize, usize)>,
+    verdict: &crate::cli::VerdictArgs,
+) -> Result<ExitCode> {
+    if verdict.json || verdict.junit.is_some() {
+        bail!("--dry-run runs nothing, so there is no verdict for --json or --junit: leave them out");
+    }
+    print_dry_run(study, cases, shard);
+    Ok(ExitCode::from(EXIT_OK))
+}
+
+/// The progress records removed once the table is written: they have served. One that
+/// cannot be removed is a warning (a later `--resume` would reuse its cases), not a
+/// failed run.
+fn clear_journal(folder: &StudyFolder, quiet: bool) -> Option<WarningNote> {
+    let e = journal::clear(folder).err()?;
+    let note = WarningNote::of_run("journal", format!("cannot remove {}: {e}", folder.progress_dir().display()));
+    if !quiet {
+        eprintln!("warning: {}", note.line());
+    }
+    Some(note)
+}
+
+/// The cases this run runs: the study's own, borrowed (a copy would hold every case twice
+/// at the 100,000-case limit), or a shard's; a shard without cases is refused.
+fn cases_of<'a>(path: &Path, study: &'a Study, shard: Option<(usize, usize)>) -> Result<Cow<'a, [StudyCase]>> {
+    let cases: Cow<[StudyCase]> = match shard {
+        Some((i, n)) => Cow::Owned(crate::run::shard::shard_cases(study, i, n)),
+        None => Cow::Borrowed(&study.cases),
+    };
+    if let Some((i, n)) = shard
+        && cases.is_empty()
+    {
+        bail!(
+            "shard {i}/{n} of {}: the study has {} cases, so this shard has none; use at most {} shards",
+            path.display(),
+            study.cases.len(),
+            study.cases.len()
+        );
+    }
+    Ok(cases)
+}
+
+/// The output folder made and locked for this run, with the lock's warning if any. The
+/// folder never shows an older run's table as if it were this run's, nor the temporary
+/// files of a run killed while writing: those are removed first.
+fn open_folder(folder: &StudyFolder) -> Result<(std::fs::File, Option<WarningNote>)> {
+    create_out_dir(folder.root())?;
+    let locked = lock_folder(folder.root())?;
+    for name in FINISHED_FILES {
+        let file = folder.root().join(name);
+        discard(&file).with_context(|| format!("cannot replace {}", file.display()))?;
+    }
+    Ok(locked)
+}
+
+/// Writes `outcomes.jsonl`: every outcome exactly as computed, in the cases' order, the
+/// part a merge reads and what `--resume` on a finished run reuses. Copied from the
+/// journal, which holds each case's record as it was written when the case ended.
+/// Returns how many finished cases had no record.
+fn write_outcomes(folder: &StudyFolder, journal: &journal::Journal, cases: &[StudyCase]) -> Result<usize> {
+    let mut unrecorded = 0;
+    write_atomically(&folder.outcomes(), |w| {
+        unrecorded = journal.copy_records(cases.iter().map(|c| c.index), w)?;
+        if cases.is_empty() {
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })?;
+    Ok(unrecorded)
+}
+
+/// The warning of a journal that failed (`error`), with the `unrecorded` cases it lost.
+fn journal_warning(error: &impl std::fmt::Display, unrecorded: usize) -> WarningNote {
+    let e = error;
+    WarningNote::of_run(
+        "journal",
+        match unrecorded {
+            0 => format!("{e}: an interruption now would lose finished cases"),
+            n => format!(
+                "{e}: {n} finished case(s) have no record, so outcomes.jsonl lacks them: `--resume` would run them \
+                 again, and `vtb merge` refuses this folder as a part"
+            ),
+        },
+    )
 }
 
 /// What a stopped run kept, and the command that goes on with it (printed, and returned).

@@ -30,6 +30,29 @@ pub struct TableFacts {
     pub merged_from: Option<Vec<MergedPart>>,
 }
 
+impl TableFacts {
+    /// The facts of a `vtb run` of `study_file` (a shard's charts are the merge's to draw).
+    pub fn of_run(
+        study_file: &std::path::Path,
+        started: std::time::SystemTime,
+        wall_s: f64,
+        threads: usize,
+        shard: Option<(usize, usize)>,
+        resumed_cases: usize,
+    ) -> Self {
+        Self {
+            study_file: study_file.display().to_string(),
+            started_unix_s: started.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
+            wall_s,
+            threads,
+            charts: shard.is_none(),
+            shard,
+            resumed_cases: Some(resumed_cases),
+            merged_from: None,
+        }
+    }
+}
+
 /// What was written, for the caller to report.
 #[derive(Debug)]
 pub struct Written {

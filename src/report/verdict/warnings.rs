@@ -24,6 +24,11 @@ pub struct WarningNote {
 }
 
 impl WarningNote {
+    /// A warning about the run itself (its journal, its folder), not about cases.
+    pub fn of_run(kind: &str, text: String) -> Self {
+        Self { kind: kind.into(), text, cases: 0, first_case: String::new(), every_case: false }
+    }
+
     /// One line for the console: the text, where it applies.
     pub fn line(&self) -> String {
         if self.cases == 0 {
