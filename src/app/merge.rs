@@ -26,6 +26,16 @@ impl Part {
     fn dir(&self) -> std::path::Display<'_> {
         self.folder.root().display()
     }
+
+    /// `read`, the count of records a pass over the part's `outcomes.jsonl` read, is the
+    /// count it had when checked.
+    fn read_whole(&self, read: Result<usize>) -> Result<()> {
+        match read {
+            Ok(n) if n == self.cases => Ok(()),
+            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", self.dir(), self.cases),
+            Err(e) => Err(e.context("run that shard again")),
+        }
+    }
 }
 
 fn read_part(dir: &Path) -> Result<Part> {
@@ -111,61 +121,14 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             eprintln!("warning: {}", w.line());
         }
     }
-
-    // Every case exactly once, of the model the study gives it. The parts' records are
-    // read one by one: here to find each case's parts, then to fill the rows.
-    let mut found: Vec<Vec<usize>> = vec![vec![]; study.cases.len()];
-    // The first case, in the study's order, whose record is of another model, and its part.
-    let mut of_another_model: Option<(usize, usize)> = None;
-    for (k, p) in parts.iter().enumerate() {
-        let read = p.folder.for_each_outcome(|r: CaseRecord| {
-            let Some(slot) = found.get_mut(r.case_index) else {
-                bail!("{}: case index {} is beyond the study's {} cases", p.dir(), r.case_index, study.cases.len());
-            };
-            slot.push(k);
-            let c = &study.cases[r.case_index];
-            // A case in two parts is a mistake in the folders given: reported below.
-            if slot.len() == 1
-                && r.fingerprint != case_fingerprint(c)
-                && of_another_model.is_none_or(|(i, _)| r.case_index < i)
-            {
-                of_another_model = Some((r.case_index, k));
-            }
-            Ok(())
-        });
-        match read {
-            Ok(n) if n == p.cases => {}
-            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", p.dir(), p.cases),
-            Err(e) => return Err(e.context("run that shard again")),
-        }
+    let found = locate_cases(&parts, &study)?;
+    if let Some(code) = refuse_gaps(&parts, &study, &found.parts_of, &unusable, args)? {
+        return Ok(code);
     }
-    let missing: Vec<usize> = (0..found.len()).filter(|&i| found[i].is_empty()).collect();
-    let doubled: Vec<usize> = (0..found.len()).filter(|&i| found[i].len() > 1).collect();
-    if !missing.is_empty() || !doubled.is_empty() {
-        let mut why = unusable.clone();
-        if !missing.is_empty() {
-            why.push(format!("{} cases are in no part: {}", missing.len(), name_cases(&study, &missing)));
-        }
-        for &i in doubled.iter().take(20) {
-            let where_: Vec<String> = found[i].iter().map(|&k| parts[k].dir().to_string()).collect();
-            why.push(format!("case {} is in {}", study.cases[i].name(), where_.join(" and ")));
-        }
-        let message = format!("cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
-        eprintln!("error: {message}");
-        // Cases that are in no part did not run (1); a case in two parts is a mistake in
-        // the folders given (2).
-        let code = if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE };
-        if args.json {
-            println!("{}", crate::report::verdict::error_json(&message, code));
-        }
-        if let Some(file) = &args.junit {
-            crate::report::atomic::write_text(file, &crate::report::verdict::error_junit(&study.name, &message))?;
-        }
-        return Ok(ExitCode::from(code));
-    }
-    if let Some((i, k)) = of_another_model {
+    if let Some((i, k)) = found.of_another_model {
         bail!("{}: the record of case {} is of another model", parts[k].dir(), study.cases[i].name());
     }
+    drop(found);
 
     let folder = StudyFolder::new(out);
     create_out_dir(folder.root())?;
@@ -180,15 +143,91 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
             }
             Ok(())
         });
-        match read {
-            Ok(n) if n == p.cases => {}
-            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", p.dir(), p.cases),
-            Err(e) => return Err(e.context("run that shard again")),
-        }
+        p.read_whole(read)?;
     }
-    drop(found);
-    let facts = TableFacts {
-        study_file: study_file.clone(),
+    let facts = merged_facts(&parts, &study_file);
+    if !args.quiet {
+        for u in &unusable {
+            eprintln!("note: {u} (all its cases are in the other parts)");
+        }
+        eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
+    }
+    let verdict = write_results(&folder, &study, &study.cases, rows, &facts, args, lock_warning.into_iter().collect())?;
+    report_verdict(verdict, args, facts.wall_s)
+}
+
+/// Where each case of the study was found among the parts.
+struct Found {
+    /// The parts each case's record is in (exactly one, for a merge to go on).
+    parts_of: Vec<Vec<usize>>,
+    /// The first case, in the study's order, whose record is of another model, and its part.
+    of_another_model: Option<(usize, usize)>,
+}
+
+/// Each case's parts, the parts' records read one by one.
+fn locate_cases(parts: &[Part], study: &Study) -> Result<Found> {
+    let mut found = Found { parts_of: vec![vec![]; study.cases.len()], of_another_model: None };
+    for (k, p) in parts.iter().enumerate() {
+        let read = p.folder.for_each_outcome(|r: CaseRecord| {
+            let Some(slot) = found.parts_of.get_mut(r.case_index) else {
+                bail!("{}: case index {} is beyond the study's {} cases", p.dir(), r.case_index, study.cases.len());
+            };
+            slot.push(k);
+            let c = &study.cases[r.case_index];
+            // A case in two parts is a mistake in the folders given: reported by the caller.
+            if slot.len() == 1
+                && r.fingerprint != case_fingerprint(c)
+                && found.of_another_model.is_none_or(|(i, _)| r.case_index < i)
+            {
+                found.of_another_model = Some((r.case_index, k));
+            }
+            Ok(())
+        });
+        p.read_whole(read)?;
+    }
+    Ok(found)
+}
+
+/// The exit code, the message said, when a case is in no part (1: it did not run) or in
+/// two (2: a mistake in the folders given); `None` when every case is in one part.
+fn refuse_gaps(
+    parts: &[Part],
+    study: &Study,
+    parts_of: &[Vec<usize>],
+    unusable: &[String],
+    args: &crate::cli::VerdictArgs,
+) -> Result<Option<ExitCode>> {
+    let missing: Vec<usize> = (0..parts_of.len()).filter(|&i| parts_of[i].is_empty()).collect();
+    let doubled: Vec<usize> = (0..parts_of.len()).filter(|&i| parts_of[i].len() > 1).collect();
+    if missing.is_empty() && doubled.is_empty() {
+        return Ok(None);
+    }
+    let mut why = unusable.to_vec();
+    if !missing.is_empty() {
+        why.push(format!("{} cases are in no part: {}", missing.len(), name_cases(study, &missing)));
+    }
+    for &i in doubled.iter().take(20) {
+        let where_: Vec<String> = parts_of[i].iter().map(|&k| parts[k].dir().to_string()).collect();
+        why.push(format!("case {} is in {}", study.cases[i].name(), where_.join(" and ")));
+    }
+    let study_file = &parts[0].manifest.study_file;
+    let message = format!("cannot merge {} parts of {study_file}:\n  {}", parts.len(), why.join("\n  "));
+    eprintln!("error: {message}");
+    let code = if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE };
+    if args.json {
+        println!("{}", crate::report::verdict::error_json(&message, code));
+    }
+    if let Some(file) = &args.junit {
+        crate::report::atomic::write_text(file, &crate::report::verdict::error_junit(&study.name, &message))?;
+    }
+    Ok(Some(ExitCode::from(code)))
+}
+
+/// The facts of the merged table: the parts' earliest start, summed wall times and
+/// threads, and each part.
+fn merged_facts(parts: &[Part], study_file: &str) -> TableFacts {
+    TableFacts {
+        study_file: study_file.to_string(),
         started_unix_s: parts.iter().map(|p| p.manifest.started_unix_s).min().unwrap_or(0),
         wall_s: parts.iter().map(|p| p.manifest.wall_time_s).sum(),
         threads: parts.iter().map(|p| p.manifest.threads).sum(),
@@ -201,13 +240,5 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
                 .map(|p| MergedPart { cases: p.cases, dir: p.dir().to_string(), shard: p.manifest.shard.clone() })
                 .collect(),
         ),
-    };
-    if !args.quiet {
-        for u in &unusable {
-            eprintln!("note: {u} (all its cases are in the other parts)");
-        }
-        eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
-    let verdict = write_results(&folder, &study, &study.cases, rows, &facts, args, lock_warning.into_iter().collect())?;
-    report_verdict(verdict, args, facts.wall_s)
 }
