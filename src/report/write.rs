@@ -85,20 +85,13 @@ pub fn write_results(
     let chunk = |r| filled.rows(r).map_err(|e| anyhow::anyhow!("cannot read the table's spilled rows: {e}"));
     parquet::write_tables_in_chunks(folder.root(), "peaks", filled.n_rows(), &chunk, &meta)?;
     let FilledTable { table, contact_lost, solver_time_s, .. } = filled;
-    // Tension under rigid contact leaves the model; a wheel off the rail under a law that
-    // lets go is within it.
-    let lost: std::collections::HashSet<usize> = contact_lost.into_iter().collect();
     let stats = crate::report::table::stats::statistics_table(&table, &study.columns);
     let mut violations = check_bounds(&table, study.bounds());
     violations.extend(crate::report::verdict::bounds::check_statistic_bounds(stats.as_ref(), study.bounds()));
     let peak_window = summary::peak_window_words(cases);
     let initial_state = summary::initial_state_words(cases);
     let en_band = summary::en_band_words(cases);
-    // Counted, and the first named: at a case limit where every case loses contact, the
-    // names would be tens of MB.
-    let mut lost_cases = cases.iter().filter(|c| lost.contains(&c.index));
-    let first_lost = lost_cases.next().map(|c| c.name());
-    let contact_loss_cases = usize::from(first_lost.is_some()) + lost_cases.count();
+    let (contact_loss_cases, first_lost) = rigid_contact_losses(cases, contact_lost);
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(contact_loss_cases, first_lost));
     warnings.extend(crate::report::verdict::warnings::energy_balance_warning(&table));
@@ -121,45 +114,50 @@ pub fn write_results(
     if let Some(en) = crate::report::document::en1991::en1991_section(study, cases, &table) {
         summary_text.push_str(&en);
     }
-    match &stats {
-        Some(stats) => {
-            parquet::write_named_tables(folder.root(), crate::report::table::stats::STATS_STEM, stats, &meta)?;
-            summary_text.push_str(&summary::statistics_section(stats, &study.columns));
-        }
-        // A folder reused by a study without samples keeps no statistics of an earlier one.
-        None => {
-            for ext in ["parquet", "csv"] {
-                let stale = folder.root().join(format!("{}.{ext}", crate::report::table::stats::STATS_STEM));
-                if stale.exists() {
-                    anyhow::Context::with_context(std::fs::remove_file(&stale), || {
-                        format!("cannot remove {}", stale.display())
-                    })?;
-                }
-            }
-        }
+    write_statistics(folder, stats.as_ref(), &meta)?;
+    if let Some(stats) = &stats {
+        summary_text.push_str(&summary::statistics_section(stats, &study.columns));
     }
     if facts.charts {
         summary_text.push_str(&write_charts(folder, study, &table, facts.threads)?);
     }
     write_text(&folder.summary(), &summary_text)?;
     let failed = table.failed_rows();
+    let counts = Counts { bound_violations: violations.len(), contact_loss_cases, failed: failed.len(), solver_time_s };
+    let manifest = manifest_of(study, cases, facts, counts, peak_window);
+    write_text(&folder.manifest(), &manifest.to_json())?;
+    Ok(Written { table, stats, violations, failed, contact_loss_cases, warnings })
+}
+
+/// What a finished table counts, for its manifest.
+#[derive(Debug, Clone, Copy)]
+struct Counts {
+    bound_violations: usize,
+    contact_loss_cases: usize,
+    failed: usize,
+    /// Sum of the cases' simulation times (s).
+    solver_time_s: f64,
+}
+
+/// The manifest of the table of `cases` (of `study`).
+fn manifest_of(study: &Study, cases: &[StudyCase], facts: &TableFacts, counts: Counts, peak_window: String) -> Manifest {
     let frequencies = crate::report::table::shared_bridge_frequencies(cases);
-    let manifest = Manifest {
-        bound_violations: violations.len(),
+    Manifest {
+        bound_violations: counts.bound_violations,
         bridge_n0_hz: frequencies.map(|f| f.n0_hz),
         bridge_n3_hz: frequencies.map(|f| f.n3_hz),
         bridge_modes_in_band: crate::report::table::shared_modes_in_band(cases)
             .map(|m| m.into_iter().map(|(f, z)| [f, z]).collect()),
         case_indices: facts.merged_from.is_none().then(|| cases.iter().map(|c| c.index).collect()),
         cases: cases.len(),
-        contact_loss_cases,
-        failed: failed.len(),
+        contact_loss_cases: counts.contact_loss_cases,
+        failed: counts.failed,
         initial_state: "each case's run.initial_state (static_equilibrium unless set)".into(),
         merged_from: facts.merged_from.clone(),
         peak_window,
         resumed_cases: facts.resumed_cases,
         shard: facts.shard.map(|(i, n)| format!("{i}/{n}")),
-        solver_time_s,
+        solver_time_s: counts.solver_time_s,
         started_unix_s: facts.started_unix_s,
         study: study.text.clone(),
         study_cases: study.cases.len(),
@@ -168,9 +166,38 @@ pub fn write_results(
         threads: facts.threads,
         vtb_version: env!("CARGO_PKG_VERSION").into(),
         wall_time_s: facts.wall_s,
-    };
-    write_text(&folder.manifest(), &manifest.to_json())?;
-    Ok(Written { table, stats, violations, failed, contact_loss_cases, warnings })
+    }
+}
+
+/// The cases in which a wheel went into tension under rigid contact (`contact_lost`, case
+/// indices), counted, and the first of them named: at a case limit where every case loses
+/// contact, the names would be tens of MB. Tension under rigid contact leaves the model;
+/// a wheel off the rail under a law that lets go is within it.
+fn rigid_contact_losses(cases: &[StudyCase], contact_lost: Vec<usize>) -> (usize, Option<String>) {
+    let lost: std::collections::HashSet<usize> = contact_lost.into_iter().collect();
+    let mut lost_cases = cases.iter().filter(|c| lost.contains(&c.index));
+    let first_lost = lost_cases.next().map(|c| c.name());
+    (usize::from(first_lost.is_some()) + lost_cases.count(), first_lost)
+}
+
+/// `stats.parquet` and `stats.csv` of a study with random-track samples; a folder reused
+/// by a study without samples keeps no statistics of an earlier one.
+fn write_statistics(
+    folder: &StudyFolder,
+    stats: Option<&PeakTable>,
+    meta: &crate::report::table::parquet::TableMetadata,
+) -> Result<()> {
+    use crate::report::table::stats::STATS_STEM;
+    if let Some(stats) = stats {
+        return parquet::write_named_tables(folder.root(), STATS_STEM, stats, meta);
+    }
+    for ext in ["parquet", "csv"] {
+        let stale = folder.root().join(format!("{STATS_STEM}.{ext}"));
+        if stale.exists() {
+            anyhow::Context::with_context(std::fs::remove_file(&stale), || format!("cannot remove {}", stale.display()))?;
+        }
+    }
+    Ok(())
 }
 
 /// Draws the charts against the swept parameters into `plots/`; the summary's section
