@@ -173,32 +173,87 @@ pub struct StudyCharts {
 /// facet that still has too many are split into parts of at most [`MAX_LINES`]
 /// (`..._part<k>`); more than [`MAX_PARTS`] charts per column is skipped, with a note.
 pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) -> StudyCharts {
+    let ys = charted_columns(table, bounds);
+    let mut out = StudyCharts::default();
+    for x in parameters {
+        if !sweeps(table, x, &mut out.skipped) {
+            continue;
+        }
+        let layout = Layout::of(table, x, parameters);
+        let parts = layout.parts(table.n_rows());
+        if parts.len() > MAX_PARTS {
+            let all_rows: Vec<usize> = (0..table.n_rows()).collect();
+            let all_cols: Vec<&(&str, Grouping)> = layout.others.iter().collect();
+            out.skipped.push(format!(
+                "no charts against `{x}`: its {} combinations of {} would take {} charts per column (at most \
+                 {MAX_PARTS}); draw a choice with `vtb plot peaks.parquet --x {x} --y COLUMN --by PARAMETER`",
+                Layout::groups_of(&all_rows, &all_cols).len(),
+                layout.others.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(" x "),
+                parts.len()
+            ));
+            continue;
+        }
+        let by: Vec<&str> = layout.line_cols().iter().map(|(n, _)| *n).collect();
+        let facet_name = layout.facet.map(|k| layout.others[k].0);
+        for y in &ys {
+            for part in &parts {
+                if let Some(chart) = sweep_chart(table, (x, y), &by, bounds, facet_name, part, &out.charts) {
+                    out.charts.push(chart);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The columns charted against each parameter: the charted peak columns and every bounded
+/// one, without those no case gives a value (a car body of moving forces, a rail without
+/// a track: nothing to draw).
+fn charted_columns<'a>(table: &PeakTable, bounds: &'a [Bound]) -> Vec<&'a str> {
     let mut ys: Vec<&str> = PEAK_COLUMNS.iter().filter(|c| c.charted).map(|c| c.name).collect();
     for b in bounds.iter().filter(|b| b.statistic.is_none()) {
         if !ys.contains(&b.column.as_str()) {
             ys.push(&b.column);
         }
     }
-    // A column no case gives a value (a car body of moving forces, a rail without a
-    // track) has nothing to draw.
     ys.retain(|y| table.numbers(y).is_some_and(|v| v.iter().any(|x| x.is_some())));
-    let mut out = StudyCharts::default();
-    for x in parameters {
-        let Ok(xs) = numbers(table, x) else { continue };
-        let mut values: Vec<f64> = xs.iter().flatten().copied().collect();
-        values.sort_by(f64::total_cmp);
-        values.dedup();
-        if values.len() < 3 {
-            // Two values make no curve; they are told apart as lines of the other charts.
-            if values.len() == 2 {
-                out.skipped.push(format!(
-                    "no charts against `{x}`: it has two values, drawn as two lines in the charts against the other \
-                     parameters (a chart against a parameter needs three or more)"
-                ));
-            }
-            continue;
-        }
-        // The other parameters that vary, with their values per row.
+    ys
+}
+
+/// Whether parameter `x` is charted against: numbers, three values or more. Two values
+/// make no curve; they are told apart as lines of the other charts (said in `skipped`).
+fn sweeps(table: &PeakTable, x: &str, skipped: &mut Vec<String>) -> bool {
+    let Ok(xs) = numbers(table, x) else { return false };
+    let mut values: Vec<f64> = xs.iter().flatten().copied().collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    if values.len() == 2 {
+        skipped.push(format!(
+            "no charts against `{x}`: it has two values, drawn as two lines in the charts against the other \
+             parameters (a chart against a parameter needs three or more)"
+        ));
+    }
+    values.len() >= 3
+}
+
+/// One chart's rows: the facet value they share (if the charts are faceted), which part
+/// of the facet's lines they are and of how many, and the rows (ascending).
+type ChartPart<'a> = (Option<&'a Label>, usize, usize, Vec<usize>);
+
+/// How the charts against one parameter lay out the other parameters that vary: one of
+/// them may facet the charts, the rest are the lines.
+struct Layout<'a> {
+    /// The other parameters that vary, with their values per row.
+    others: Vec<(&'a str, Grouping)>,
+    /// The one of `others` that facets the charts, if any.
+    facet: Option<usize>,
+}
+
+impl<'a> Layout<'a> {
+    /// Facet by the parameter with the fewest values when one chart would hold too many
+    /// lines and another parameter is left to draw the lines; never by the statistic of
+    /// random samples, whose mean and p95 lines belong together.
+    fn of(table: &PeakTable, x: &str, parameters: &'a [String]) -> Self {
         let mut others: Vec<(&str, Grouping)> = vec![];
         for p in parameters.iter().filter(|p| *p != x) {
             if let Ok(g) = grouping(table, p)
@@ -207,41 +262,49 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 others.push((p.as_str(), g));
             }
         }
-        let key =
-            |r: usize, cols: &[&(&str, Grouping)]| -> Vec<u32> { cols.iter().map(|(_, g)| g.of_row[r]).collect() };
-        // The distinct keys of `rows`, in order of first appearance.
-        let groups_of = |rows: &[usize], cols: &[&(&str, Grouping)]| -> Vec<Vec<u32>> {
-            let mut seen: HashSet<Vec<u32>> = HashSet::new();
-            rows.iter().map(|&r| key(r, cols)).filter(|k| seen.insert(k.clone())).collect()
-        };
         let all_rows: Vec<usize> = (0..table.n_rows()).collect();
         let all_cols: Vec<&(&str, Grouping)> = others.iter().collect();
-        // Facet by the parameter with the fewest values when one chart would hold too
-        // many lines and another parameter is left to draw the lines; never by the
-        // statistic of random samples, whose mean and p95 lines belong together.
-        let facet = (groups_of(&all_rows, &all_cols).len() > MAX_LINES && others.len() >= 2)
+        let facet = (Self::groups_of(&all_rows, &all_cols).len() > MAX_LINES && others.len() >= 2)
             .then(|| (0..others.len()).filter(|&k| others[k].0 != STATISTIC).min_by_key(|&k| others[k].1.values.len()))
             .flatten();
-        let line_cols: Vec<&(&str, Grouping)> =
-            others.iter().enumerate().filter(|(j, _)| Some(*j) != facet).map(|(_, o)| o).collect();
-        let by: Vec<&str> = line_cols.iter().map(|(n, _)| *n).collect();
-        // (facet value, rows) for each chart's rows before splitting.
-        let facets: Vec<(Option<&Label>, Vec<usize>)> = match facet {
+        Self { others, facet }
+    }
+
+    /// The parameters that draw the lines: the others but the facet.
+    fn line_cols(&self) -> Vec<&(&'a str, Grouping)> {
+        self.others.iter().enumerate().filter(|(j, _)| Some(*j) != self.facet).map(|(_, o)| o).collect()
+    }
+
+    /// Row `r`'s values of `cols`, as indices.
+    fn key(r: usize, cols: &[&(&str, Grouping)]) -> Vec<u32> {
+        cols.iter().map(|(_, g)| g.of_row[r]).collect()
+    }
+
+    /// The distinct keys of `rows`, in order of first appearance.
+    fn groups_of(rows: &[usize], cols: &[&(&str, Grouping)]) -> Vec<Vec<u32>> {
+        let mut seen: HashSet<Vec<u32>> = HashSet::new();
+        rows.iter().map(|&r| Self::key(r, cols)).filter(|k| seen.insert(k.clone())).collect()
+    }
+
+    /// Each facet's lines in parts of at most [`MAX_LINES`], near-equal. A mean line and
+    /// its p95 line stay in one part: the lines are ordered so that they are neighbours,
+    /// and the parts hold an even number of lines.
+    fn parts(&self, n_rows: usize) -> Vec<ChartPart<'_>> {
+        let all_rows: Vec<usize> = (0..n_rows).collect();
+        let facets: Vec<(Option<&Label>, Vec<usize>)> = match self.facet {
             None => vec![(None, all_rows.clone())],
-            Some(k) => (0..others[k].1.values.len())
+            Some(k) => (0..self.others[k].1.values.len())
                 .map(|v| {
-                    let rows = all_rows.iter().copied().filter(|&r| others[k].1.of_row[r] as usize == v).collect();
-                    (Some(&others[k].1.values[v]), rows)
+                    let rows = all_rows.iter().copied().filter(|&r| self.others[k].1.of_row[r] as usize == v).collect();
+                    (Some(&self.others[k].1.values[v]), rows)
                 })
                 .collect(),
         };
-        // Each facet's lines in parts of at most MAX_LINES, near-equal.
-        let mut parts: Vec<(Option<&Label>, usize, usize, Vec<usize>)> = vec![];
-        // A mean line and its p95 line stay in one part: the lines are ordered so that
-        // they are neighbours, and the parts hold an even number of lines.
+        let line_cols = self.line_cols();
         let statistic_at = line_cols.iter().position(|(n, _)| *n == STATISTIC);
+        let mut parts = vec![];
         for (v, rows) in &facets {
-            let mut lines = groups_of(rows, &line_cols);
+            let mut lines = Self::groups_of(rows, &line_cols);
             if let Some(k) = statistic_at {
                 // By the values' words, as the legend reads them.
                 lines.sort_by_key(|l| {
@@ -260,7 +323,7 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
             let line_of: HashMap<&Vec<u32>, usize> = lines.iter().enumerate().map(|(k, l)| (l, k)).collect();
             let mut mine: Vec<Vec<usize>> = vec![vec![]; lines.len().div_ceil(per)];
             for &r in rows {
-                if let Some(&k) = line_of.get(&key(r, &line_cols)) {
+                if let Some(&k) = line_of.get(&Self::key(r, &line_cols)) {
                     mine[k / per].push(r);
                 }
             }
@@ -268,51 +331,47 @@ pub fn study_charts(table: &PeakTable, parameters: &[String], bounds: &[Bound]) 
                 parts.push((*v, p, n_parts, rows));
             }
         }
-        if parts.len() > MAX_PARTS {
-            out.skipped.push(format!(
-                "no charts against `{x}`: its {} combinations of {} would take {} charts per column (at most \
-                 {MAX_PARTS}); draw a choice with `vtb plot peaks.parquet --x {x} --y COLUMN --by PARAMETER`",
-                groups_of(&all_rows, &all_cols).len(),
-                others.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(" x "),
-                parts.len()
-            ));
-            continue;
-        }
-        let facet_name = facet.map(|k| others[k].0);
-        for y in &ys {
-            for (v, p, n_parts, rows) in &parts {
-                // `rows` are in ascending order.
-                // The columns the chart reads, of its rows.
-                let read: Vec<&str> = [x.as_str(), y].into_iter().chain(by.iter().copied()).collect();
-                let part = table.columns_of_rows_where(&read, |r| rows.binary_search(&r).is_ok());
-                let Ok(mut chart) = peak_chart(&part, x, y, &by, bounds) else { continue };
-                let mut stem = format!("{y}_vs_{x}");
-                let mut context = vec![];
-                if let (Some(f), Some(v)) = (facet_name, v) {
-                    let tag: String =
-                        v.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '_' }).collect();
-                    stem.push_str(&format!("_{f}_{tag}"));
-                    context.push(format!("{f} = {v}"));
-                }
-                if *n_parts > 1 {
-                    stem.push_str(&format!("_part{}", p + 1));
-                    context.push(format!("lines part {} of {n_parts}", p + 1));
-                }
-                if !context.is_empty() {
-                    chart.subtitle = format!("{}; {}", context.join("; "), chart.subtitle);
-                }
-                // Facet values that differ only in replaced characters (`a-b`, `a_b`)
-                // would write one file: the later one gets a number.
-                let taken = |st: &str| out.charts.iter().any(|(t, _)| t == st);
-                if taken(&stem) {
-                    let base = stem.clone();
-                    stem = (2..).map(|k| format!("{base}_{k}")).find(|st| !taken(st)).unwrap_or(base);
-                }
-                out.charts.push((stem, chart));
-            }
-        }
+        parts
     }
-    out
+}
+
+/// The chart of column `y` against `x` of one part's rows, named by its stem (`y_vs_x`,
+/// then the facet and the part); `None` if there is nothing to draw. `taken` are the
+/// charts named so far: facet values that differ only in replaced characters (`a-b`,
+/// `a_b`) would write one file, so the later one gets a number.
+fn sweep_chart(
+    table: &PeakTable,
+    (x, y): (&str, &str),
+    by: &[&str],
+    bounds: &[Bound],
+    facet_name: Option<&str>,
+    (v, p, n_parts, rows): &ChartPart,
+    taken: &[(String, Chart)],
+) -> Option<(String, Chart)> {
+    // The columns the chart reads, of its rows (ascending).
+    let read: Vec<&str> = [x, y].into_iter().chain(by.iter().copied()).collect();
+    let part = table.columns_of_rows_where(&read, |r| rows.binary_search(&r).is_ok());
+    let mut chart = peak_chart(&part, x, y, by, bounds).ok()?;
+    let mut stem = format!("{y}_vs_{x}");
+    let mut context = vec![];
+    if let (Some(f), Some(v)) = (facet_name, v) {
+        let tag: String = v.chars().map(|c| if c.is_ascii_alphanumeric() || c == '.' { c } else { '_' }).collect();
+        stem.push_str(&format!("_{f}_{tag}"));
+        context.push(format!("{f} = {v}"));
+    }
+    if *n_parts > 1 {
+        stem.push_str(&format!("_part{}", p + 1));
+        context.push(format!("lines part {} of {n_parts}", p + 1));
+    }
+    if !context.is_empty() {
+        chart.subtitle = format!("{}; {}", context.join("; "), chart.subtitle);
+    }
+    let is_taken = |st: &str| taken.iter().any(|(t, _)| t == st);
+    if is_taken(&stem) {
+        let base = stem.clone();
+        stem = (2..).map(|k| format!("{base}_{k}")).find(|st| !is_taken(st)).unwrap_or(base);
+    }
+    Some((stem, chart))
 }
 
 /// Shades the band from each group's mean line to its p95 line on a chart of random-sample
