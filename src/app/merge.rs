@@ -32,7 +32,9 @@ impl Part {
     fn read_whole(&self, read: Result<usize>) -> Result<()> {
         match read {
             Ok(n) if n == self.cases => Ok(()),
-            Ok(n) => bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", self.dir(), self.cases),
+            Ok(n) => {
+                bail!("{}: outcomes.jsonl changed while it was merged ({} records, then {n})", self.dir(), self.cases)
+            }
             Err(e) => Err(e.context("run that shard again")),
         }
     }

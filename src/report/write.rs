@@ -140,7 +140,13 @@ struct Counts {
 }
 
 /// The manifest of the table of `cases` (of `study`).
-fn manifest_of(study: &Study, cases: &[StudyCase], facts: &TableFacts, counts: Counts, peak_window: String) -> Manifest {
+fn manifest_of(
+    study: &Study,
+    cases: &[StudyCase],
+    facts: &TableFacts,
+    counts: Counts,
+    peak_window: String,
+) -> Manifest {
     let frequencies = crate::report::table::shared_bridge_frequencies(cases);
     Manifest {
         bound_violations: counts.bound_violations,
@@ -194,7 +200,9 @@ fn write_statistics(
     for ext in ["parquet", "csv"] {
         let stale = folder.root().join(format!("{STATS_STEM}.{ext}"));
         if stale.exists() {
-            anyhow::Context::with_context(std::fs::remove_file(&stale), || format!("cannot remove {}", stale.display()))?;
+            anyhow::Context::with_context(std::fs::remove_file(&stale), || {
+                format!("cannot remove {}", stale.display())
+            })?;
         }
     }
     Ok(())

@@ -372,21 +372,8 @@ impl TableRows {
         for col in PEAK_COLUMNS {
             columns.push((col.name.into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
         }
-        for point in 1..=self.extra_points {
-            for (j, signal) in POINT_SIGNALS.iter().enumerate() {
-                let name = Column::Point { point, signal }.name().into_owned();
-                columns.push((name, Made::Spilled(Spilled::Number(Cell::Point(point, j)))));
-            }
-        }
-        // Per vehicle of a train of more than one.
-        if self.vehicles > 1 {
-            for vehicle in 0..self.vehicles {
-                for (j, signal) in VEHICLE_SIGNALS.iter().enumerate() {
-                    let name = Column::Vehicle { vehicle, signal }.name().into_owned();
-                    columns.push((name, Made::Spilled(Spilled::Number(Cell::Vehicle(vehicle, j)))));
-                }
-            }
-        }
+        let signals = signal_columns(self.extra_points, self.vehicles);
+        columns.extend(signals.into_iter().map(|(name, cell)| (name, Made::Spilled(Spilled::Number(cell)))));
         let mut texts = self.texts;
         let mut not_run = |v: Option<Text>, text: &str| Some(v.unwrap_or_else(|| texts.text(text)));
         let (status, failed): (Vec<_>, Vec<_>) = self
@@ -436,6 +423,25 @@ impl TableRows {
             solver_time_s: self.solve_s.iter().fold(0.0, |sum, t| sum + t),
         }
     }
+}
+
+/// The columns of each extra bridge point's signals (`extra_points` of them), then of each
+/// vehicle's of a train of more than one (`vehicles`), with their cells.
+fn signal_columns(extra_points: usize, vehicles: usize) -> Vec<(String, Cell)> {
+    let mut columns = vec![];
+    for point in 1..=extra_points {
+        for (j, signal) in POINT_SIGNALS.iter().enumerate() {
+            columns.push((Column::Point { point, signal }.name().into_owned(), Cell::Point(point, j)));
+        }
+    }
+    if vehicles > 1 {
+        for vehicle in 0..vehicles {
+            for (j, signal) in VEHICLE_SIGNALS.iter().enumerate() {
+                columns.push((Column::Vehicle { vehicle, signal }.name().into_owned(), Cell::Vehicle(vehicle, j)));
+            }
+        }
+    }
+    columns
 }
 
 /// The columns `wanted` of the spilled `rows` (empty cells, and "not run", for a row

@@ -145,6 +145,79 @@ fn two_wheels() -> ([WheelAtStep; 2], [WheelConstants; 2]) {
 
 /// One function on purpose (longer than 80 lines): the inputs, the step under test
 /// and its dense twin read as one page, equation by equation against the module docs.
+/// The coupled step's system written out densely over x = [q; P; u] (module docs):
+///   A q - Σ_j N_jᵀ P_j                     = f
+///   P_j + g_j · q - τ_j T_j · u            = c_j
+///   A_v u - Σ_j T_jᵀ σ_j · q               = f_u + Σ_j T_jᵀ s0_j
+/// with each wheel's inertia coefficients `mu_all` and constant `m0_all`.
+struct DenseSystem {
+    m: DMatrix<f64>,
+    rhs: DVector<f64>,
+    mu_all: Vec<[f64; 4]>,
+    m0_all: Vec<f64>,
+}
+
+fn dense_system(inputs: &StepInputs, dense_a: &DMatrix<f64>, av: &DMatrix<f64>) -> DenseSystem {
+    let StepInputs {
+        a0,
+        a1,
+        speed_m_per_s: v,
+        accel_m_per_s2: acc,
+        track_rhs,
+        track_ha,
+        track_hv,
+        vehicle_rhs,
+        vehicle_hv,
+        wheels,
+        constants,
+        ..
+    } = *inputs;
+    let (n, n_w, n_u) = (track_rhs.len(), wheels.len(), vehicle_rhs.len());
+    let size = n + n_w + n_u;
+    let (row_p, row_u) = (|j: usize| n + j, |d: usize| n + n_w + d);
+    let mut m = DMatrix::zeros(size, size);
+    let mut rhs = DVector::zeros(size);
+    m.view_mut((0, 0), (n, n)).copy_from(&dense_a);
+    m.view_mut((row_u(0), row_u(0)), (n_u, n_u)).copy_from(&av);
+    for i in 0..n {
+        rhs[i] = track_rhs[i];
+    }
+    for d in 0..n_u {
+        rhs[row_u(d)] = vehicle_rhs[d];
+    }
+    let mut mu_all = vec![[0.0; 4]; n_w];
+    let mut m0_all = vec![0.0; n_w];
+    for (j, (w, c)) in wheels.iter().zip(constants).enumerate() {
+        let (k, cd, mw, sh) = (c.stiffness_n_per_m, c.damping_ns_per_m, c.mass_kg, &w.shape);
+        let at = |x: &[f64], coef: &[f64; 4]| -> f64 { (0..4).map(|i| coef[i] * x[w.dofs[i]]).sum() };
+        let sigma: Vec<f64> = (0..4).map(|i| (k + cd * a1) * sh.n[i] + cd * v * sh.dn_dx[i]).collect();
+        let mu: [f64; 4] =
+            std::array::from_fn(|i| mw * (a0 * sh.n[i] + (2.0 * v * a1 + acc) * sh.dn_dx[i] + v * v * sh.d2n_dx2[i]));
+        let s0 = k * w.profile.value - cd * at(&track_hv, &sh.n) + cd * v * w.profile.slope;
+        let m0 = mw * (-at(&track_ha, &sh.n) - 2.0 * v * at(&track_hv, &sh.dn_dx) + w.imposed_acc_ms2);
+        let upper_hist = c.upper.map_or(0.0, |t| cd * t.dot_slice(&vehicle_hv));
+        m[(row_p(j), row_p(j))] = 1.0;
+        rhs[row_p(j)] = c.static_load_n - s0 - m0 - upper_hist;
+        for i in 0..4 {
+            let d = w.dofs[i];
+            m[(d, row_p(j))] -= sh.n[i];
+            m[(row_p(j), d)] += sigma[i] + mu[i];
+        }
+        if let Some(t) = c.upper {
+            t.for_each(|dof, coef| {
+                m[(row_p(j), row_u(dof))] -= (k + cd * a1) * coef;
+                rhs[row_u(dof)] += coef * s0;
+                for i in 0..4 {
+                    m[(row_u(dof), w.dofs[i])] -= coef * sigma[i];
+                }
+            });
+        }
+        mu_all[j] = mu;
+        m0_all[j] = m0;
+    }
+    DenseSystem { m, rhs, mu_all, m0_all }
+}
+
 #[test]
 fn coupled_step_matches_a_dense_solve_of_the_same_system() {
     let mut rng = Lcg(11);
@@ -178,52 +251,7 @@ fn coupled_step_matches_a_dense_solve_of_the_same_system() {
     // one half bandwidth (3) wide, rows behind it to the end.
     assert_eq!(step.window.rows(), 20..23, "a twisted sweep");
 
-    // The dense system over x = [q; P; u] (module docs):
-    //   A q - Σ_j N_jᵀ P_j                     = f
-    //   P_j + g_j · q - τ_j T_j · u            = c_j
-    //   A_v u - Σ_j T_jᵀ σ_j · q               = f_u + Σ_j T_jᵀ s0_j
-    let size = n + n_w + n_u;
-    let (row_p, row_u) = (|j: usize| n + j, |d: usize| n + n_w + d);
-    let mut m = DMatrix::zeros(size, size);
-    let mut rhs = DVector::zeros(size);
-    m.view_mut((0, 0), (n, n)).copy_from(&dense_a);
-    m.view_mut((row_u(0), row_u(0)), (n_u, n_u)).copy_from(&av);
-    for i in 0..n {
-        rhs[i] = track_rhs[i];
-    }
-    for d in 0..n_u {
-        rhs[row_u(d)] = vehicle_rhs[d];
-    }
-    let mut mu_all = vec![[0.0; 4]; n_w];
-    let mut m0_all = vec![0.0; n_w];
-    for (j, (w, c)) in wheels.iter().zip(&constants).enumerate() {
-        let (k, cd, mw, sh) = (c.stiffness_n_per_m, c.damping_ns_per_m, c.mass_kg, &w.shape);
-        let at = |x: &[f64], coef: &[f64; 4]| -> f64 { (0..4).map(|i| coef[i] * x[w.dofs[i]]).sum() };
-        let sigma: Vec<f64> = (0..4).map(|i| (k + cd * a1) * sh.n[i] + cd * v * sh.dn_dx[i]).collect();
-        let mu: [f64; 4] =
-            std::array::from_fn(|i| mw * (a0 * sh.n[i] + (2.0 * v * a1 + acc) * sh.dn_dx[i] + v * v * sh.d2n_dx2[i]));
-        let s0 = k * w.profile.value - cd * at(&track_hv, &sh.n) + cd * v * w.profile.slope;
-        let m0 = mw * (-at(&track_ha, &sh.n) - 2.0 * v * at(&track_hv, &sh.dn_dx) + w.imposed_acc_ms2);
-        let upper_hist = c.upper.map_or(0.0, |t| cd * t.dot_slice(&vehicle_hv));
-        m[(row_p(j), row_p(j))] = 1.0;
-        rhs[row_p(j)] = c.static_load_n - s0 - m0 - upper_hist;
-        for i in 0..4 {
-            let d = w.dofs[i];
-            m[(d, row_p(j))] -= sh.n[i];
-            m[(row_p(j), d)] += sigma[i] + mu[i];
-        }
-        if let Some(t) = c.upper {
-            t.for_each(|dof, coef| {
-                m[(row_p(j), row_u(dof))] -= (k + cd * a1) * coef;
-                rhs[row_u(dof)] += coef * s0;
-                for i in 0..4 {
-                    m[(row_u(dof), w.dofs[i])] -= coef * sigma[i];
-                }
-            });
-        }
-        mu_all[j] = mu;
-        m0_all[j] = m0;
-    }
+    let DenseSystem { m, rhs, mu_all, m0_all } = dense_system(&inputs, &dense_a, &av);
     let x = m.lu().solve(&rhs).expect("the dense coupled system is regular");
     let close = |got: &[f64], want: &[f64], what: &str| {
         let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));

@@ -80,6 +80,11 @@ pub fn simulate_batch(cases: &[&ValidCase], options: &SimulationOptions) -> Vec<
 
 /// The time loop of cases that share everything but their right-hand sides (module
 /// docs): each case's static start, then one batched coupled step per time step.
+///
+/// Long on purpose: the hot loop of a batch. Its per-step buffers live in this one frame,
+/// where every step reads and swaps them without indirection (`docs/benchmarks.md`,
+/// "Batches of cases"); the pieces that are concepts of their own (the step, the
+/// observer, the state update) are already functions of their own.
 pub(super) fn time_loop_batch(
     cases: &[PreparedCase],
     options: &SimulationOptions,

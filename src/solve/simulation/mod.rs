@@ -153,6 +153,11 @@ impl<'a> PreparedCase<'a> {
     }
 
     /// Assembles and factors a case known to be valid, or takes those parts from `lead`.
+    ///
+    /// Long on purpose: it builds every part of a prepared case, each from the parts
+    /// before it (vehicle, mesh, DOF map, matrices, factors, product, influence lines,
+    /// deck bands), and decides in one place for each part whether it is taken from
+    /// `lead`, so that a batch never shares one part and builds another differently.
     fn assemble_sharing(case: &'a Case, lead: Option<&PreparedCase>) -> Result<Self, SolveError> {
         let vehicle = RigidVehicle::from_case(case);
         let static_loads = vehicle.static_wheel_loads_n().ok_or(SolveError::UnrestrainedVehicle)?;

@@ -165,6 +165,11 @@ fn short(v: f64) -> String {
 /// Draws `chart`: title and subtitle, the plot (bounds as dashed levels, each series with
 /// its peaks marked and labelled where the label collides with nothing), the legend in
 /// rows under the plot; returns where each text went.
+///
+/// Long on purpose: one drawing in order, each step placed against what the steps
+/// before it placed (the plot area, then the peak labels that must miss the curves and
+/// each other, then the legend under the plot); cut apart, plotters' chart context and
+/// the placed boxes would pass through every piece.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart,
