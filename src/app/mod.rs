@@ -27,14 +27,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Exit codes of DESIGN.md section 4.
-pub const EXIT_OK: u8 = 0;
-
-pub const EXIT_FAILED: u8 = 1;
-
-pub const EXIT_USAGE: u8 = 2;
-
-pub const EXIT_BOUND: u8 = 3;
+pub use crate::report::verdict::{EXIT_BOUND, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE};
 
 /// An error that is the user's input, not a failure of a run.
 #[derive(Debug, thiserror::Error)]
@@ -78,8 +71,6 @@ fn study_warnings(study: &Study) -> Vec<WarningNote> {
     case_warnings(&study.cases, &shared_warnings(&study.cases))
 }
 
-/// Exit code of a run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
-pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// Writes the finished table of `cases` into `folder`; its verdict (the bounds, the failed
 /// cases, the warnings), for [`report_verdict`] once the caller is done. `extra_warnings`

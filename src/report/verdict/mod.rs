@@ -30,13 +30,25 @@ pub enum Outcome {
     CaseFailed,
 }
 
+/// Exit codes of DESIGN.md section 4 (README, "Exit codes"): every case ran and every
+/// bound held.
+pub const EXIT_OK: u8 = 0;
+/// A case failed (the others are still written and checked).
+pub const EXIT_FAILED: u8 = 1;
+/// The command line or the study file is wrong: nothing ran.
+pub const EXIT_USAGE: u8 = 2;
+/// A bound was exceeded or could not be checked (or `--deny-warnings` and a warning).
+pub const EXIT_BOUND: u8 = 3;
+/// A run stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
+pub const EXIT_INTERRUPTED: u8 = 130;
+
 impl Outcome {
-    /// The exit code (README, "Exit codes").
+    /// The exit code.
     pub fn exit_code(self) -> u8 {
         match self {
-            Outcome::Pass => 0,
-            Outcome::CaseFailed => 1,
-            Outcome::BoundExceeded | Outcome::WarningsDenied => 3,
+            Outcome::Pass => EXIT_OK,
+            Outcome::CaseFailed => EXIT_FAILED,
+            Outcome::BoundExceeded | Outcome::WarningsDenied => EXIT_BOUND,
         }
     }
 
