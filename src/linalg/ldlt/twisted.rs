@@ -91,6 +91,16 @@ impl TwistWindow {
 }
 
 impl SkylineLdlt {
+    /// The bottom-up factor that every prepared window has ([`SkylineLdlt::prepare_twist`]
+    /// makes it before it marks a window usable).
+    ///
+    /// # Panics
+    /// If there is none: a solve at a window this factor never prepared, which the
+    /// public solves refuse first.
+    fn bottom_up(&self) -> &BottomUp {
+        self.bottom_up.as_ref().expect("a usable window has a bottom-up factor")
+    }
+
     /// `L_ak` for `k <= a` (1 on the diagonal, zero outside the profile).
     fn lower(&self, a: usize, k: usize) -> f64 {
         let (first, offset) = self.rows[a];
@@ -177,7 +187,9 @@ impl SkylineLdlt {
         assert!((1..=m).contains(&lead), "{lead} full columns of {m}");
         assert!(matches!(window.key, Some((id, _, true)) if id == self.id), "a twist window prepared for this factor");
         let start = start.min(window.rows.start);
-        // One car: the batch's cases, then four wheel columns, at a stride known when compiled.
+        // Blocks of one to four full columns and four sparse ones (the solver's blocks of one
+        // vehicle: its cases, then its wheels' columns) at a stride known when compiled;
+        // any other shape in groups of eight, to the same bits.
         match (m, lead) {
             (5, 1) => self.twisted_at::<5, 1>(b, start, window),
             (6, 2) => self.twisted_at::<6, 2>(b, start, window),
@@ -190,7 +202,7 @@ impl SkylineLdlt {
     /// [`SkylineLdlt::solve_many_twisted`] of `M` columns, the first `LEAD` full.
     #[inline(always)]
     fn twisted_at<const M: usize, const LEAD: usize>(&self, b: &mut [f64], start: usize, window: &TwistWindow) {
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         let (p, e) = (window.rows.start, window.rows.end);
         self.forward_both_ends::<M, LEAD>(bottom, b, M, start, p, e);
         self.solve_window(b, M, M, window);
@@ -239,7 +251,7 @@ impl SkylineLdlt {
 
     /// [`SkylineLdlt::solve_many_twisted`] of any width, eight columns at a time.
     fn twisted_in_groups(&self, b: &mut [f64], m: usize, lead: usize, start: usize, window: &TwistWindow) {
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         let (n, p, e) = (self.order(), window.rows.start, window.rows.end);
         in_groups_of_eight!(lead, c0 => sweep_rows_down::<_, false>(&self.l, &self.rows, &[], b, m, c0, 0..start));
         in_groups_of_eight!(m, c0 => sweep_rows_down::<_, false>(&self.l, &self.rows, &[], b, m, c0, start..p));
@@ -252,7 +264,7 @@ impl SkylineLdlt {
     /// The window's rows of the first `cols` columns, solved from the forward sweeps'
     /// values above and below it: `S x_W = r_W - L_WU z_U - Ũ_WB w_B`.
     fn solve_window(&self, b: &mut [f64], stride: usize, cols: usize, window: &TwistWindow) {
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         let (p, e) = (window.rows.start, window.rows.end);
         for c in 0..cols {
             // Row `a`'s right-hand side reads rows outside the window only, so it is
@@ -287,7 +299,7 @@ impl SkylineLdlt {
     pub fn backward_behind(&self, z: &[f64], stride: usize, col: usize, x: &mut [f64], window: &TwistWindow) {
         let n = self.order();
         assert!(col < stride && z.len() == n * stride && x.len() == n, "column {col} of {stride} x {n}");
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         for i in window.rows.end..n {
             Self::row_behind(bottom, z, stride, col, x, i, 0);
         }
@@ -329,7 +341,7 @@ impl SkylineLdlt {
             return;
         }
         assert!(col < stride && z.len() == n * stride && x.len() == n, "column {col} of {stride} x {n}");
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         // Rows ahead read rows before `reach_before(stop) <= p` only, rows behind rows
         // from `p` on only (see `reach_behind`).
         let (ahead, behind) = x.split_at_mut(p);
@@ -361,7 +373,7 @@ impl SkylineLdlt {
     /// of `stride` interleaved columns, which hold the solution in rows
     /// `stop..reach_before(stop)` and `reach_behind(window)..window.rows().end`: as
     /// [`SkylineLdlt::backward_before_many`] then [`SkylineLdlt::backward_behind_many`],
-    /// bit for bit, a row of each in turn for one car's batches.
+    /// bit for bit, a row of each in turn for blocks of two to four columns of four more.
     pub fn backward_both_ends_many(&self, b: &mut [f64], stride: usize, m: usize, stop: usize, window: &TwistWindow) {
         let n = self.order();
         assert!(m <= stride && b.len() == n * stride, "{m} columns of a block of {stride} x {n}");
@@ -382,7 +394,7 @@ impl SkylineLdlt {
     /// further than the window's first row.
     #[inline(always)]
     fn both_ends_at<const M: usize>(&self, b: &mut [f64], stride: usize, stop: usize, window: &TwistWindow) {
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         let (n, p, e) = (self.order(), window.rows.start, window.rows.end);
         let (ahead, behind) = b.split_at_mut(p * stride);
         let (mut j, mut i) = (stop, e);
@@ -404,10 +416,11 @@ impl SkylineLdlt {
     pub fn backward_behind_many(&self, b: &mut [f64], stride: usize, m: usize, window: &TwistWindow) {
         let n = self.order();
         assert!(m <= stride && b.len() == n * stride, "{m} columns of a block of {stride} x {n}");
-        let bottom = self.bottom_up.as_ref().expect("a usable window has a bottom-up factor");
+        let bottom = self.bottom_up();
         let rows = window.rows.end..n;
         let (down, down_rows, inv_d) = (&bottom.down, &bottom.down_rows, &bottom.inv_d);
-        // One car's batches (their cases, then four wheel columns): the stride a constant.
+        // Two to four columns of a block of four more (the solver's blocks of one vehicle):
+        // the stride a constant; any other shape in groups of eight, to the same bits.
         match (m, stride) {
             (2, 6) => sweep_rows_down::<2, true>(down, down_rows, inv_d, b, 6, 0, rows),
             (3, 7) => sweep_rows_down::<3, true>(down, down_rows, inv_d, b, 7, 0, rows),
