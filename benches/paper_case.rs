@@ -11,7 +11,7 @@ fn main() {
 }
 
 /// The whole case: validation, assembly, factorization, static start, time loop.
-#[divan::bench(args = [IrregularityKind::Smooth, IrregularityKind::DipAndVoid])]
+#[divan::bench(args = [IrregularityKind::SMOOTH, IrregularityKind::DIP_AND_VOID])]
 fn whole_case(kind: IrregularityKind) {
     let case = paper_case(kind);
     let r = vtb::simulate(divan::black_box(&case), &SimulationOptions::default()).unwrap();
@@ -21,14 +21,14 @@ fn whole_case(kind: IrregularityKind) {
 /// Setup only: validation, assembly, factorization.
 #[divan::bench]
 fn setup() {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     divan::black_box(PreparedCase::new(divan::black_box(&case)).unwrap().n_steps());
 }
 
 /// The time loop of a prepared case (static start included).
 #[divan::bench]
 fn time_loop(bencher: divan::Bencher) {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let prepared = PreparedCase::new(&case).unwrap();
     bencher.bench_local(|| divan::black_box(prepared.time_loop(&SimulationOptions::default()).unwrap().peaks));
 }
@@ -36,7 +36,7 @@ fn time_loop(bencher: divan::Bencher) {
 /// The floor: n_steps single-column solves with the case's own factor.
 #[divan::bench]
 fn floor_one_solve_per_step(bencher: divan::Bencher) {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let prepared = PreparedCase::new(&case).unwrap();
     let n = prepared.track.dofs.len();
     let steps = prepared.n_steps();
@@ -56,7 +56,7 @@ fn floor_one_solve_per_step(bencher: divan::Bencher) {
 /// train fits: the time loop per case, for the cost per wheel against a single car.
 #[divan::bench(args = [1, 2, 4, 8])]
 fn time_loop_train(bencher: divan::Bencher, cars: usize) {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.train.count = cars;
     case.train.coupling_distance_m = 5.0;
     let extra_m = 25.0 * (cars - 1) as f64;
@@ -71,7 +71,7 @@ fn time_loop_train(bencher: divan::Bencher, cars: usize) {
 /// and against the interaction model (`time_loop` above), per case.
 #[divan::bench(args = ["load_path", "coupled_step"])]
 fn time_loop_moving_forces(bencher: divan::Bencher, path: &str) {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.run.vehicle_model = vtb::model::settings::VehicleModel::MovingForces;
     let prepared = PreparedCase::new(&case).unwrap();
     let options =
@@ -83,7 +83,7 @@ fn time_loop_moving_forces(bencher: divan::Bencher, path: &str) {
 /// against the coupled step (51 columns per step), per case.
 #[divan::bench(args = ["load_path", "coupled_step"], sample_count = 5)]
 fn time_loop_hslm_a1(bencher: divan::Bencher, path: &str) {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.train.hslm = Some(vtb::model::hslm::Hslm::A1);
     case.layout.left_embankment_m = 420.0;
     case.layout.right_embankment_m = 420.0;
@@ -98,7 +98,7 @@ fn time_loop_hslm_a1(bencher: divan::Bencher, path: &str) {
 /// (`track.model = "none"`, 80 DOFs) at 240 km/h, dt = 1 ms, about 6,600 steps.
 #[divan::bench]
 fn time_loop_hslm_a1_bare_deck(bencher: divan::Bencher) {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.train.hslm = Some(vtb::model::hslm::Hslm::A1);
     case.track.model = vtb::model::track::TrackModel::None;
     let mut span = case.layout.spans[0];
@@ -127,7 +127,7 @@ fn time_loop_hslm_a1_bare_deck(bencher: divan::Bencher) {
 /// iterations on the contact forces.
 #[divan::bench(args = ["rigid", "hertz"], sample_count = 20)]
 fn time_loop_contact(bencher: divan::Bencher, contact: &str) {
-    let mut case = paper_case(IrregularityKind::Dip);
+    let mut case = paper_case(IrregularityKind::DIP);
     case.run.time_step_s = 2e-4;
     if contact == "hertz" {
         case.run.contact = vtb::model::settings::Contact::Model(vtb::model::settings::ContactModel::Hertz);
@@ -144,7 +144,7 @@ fn time_loop_batch(bencher: divan::Bencher, (cases, how): (usize, &str)) {
     use vtb::solve::{ValidCase, simulate_batch, simulate_valid};
     let valid: Vec<ValidCase> = (0..cases)
         .map(|k| {
-            let mut case = paper_case(IrregularityKind::DipAndVoid);
+            let mut case = paper_case(IrregularityKind::DIP_AND_VOID);
             case.irregularities.dips[0].depth_m = 0.5e-3 + 1.5e-3 * k as f64 / 15.0;
             ValidCase::new(case).unwrap()
         })

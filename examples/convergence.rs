@@ -25,7 +25,7 @@ fn main() {
         "| type | integrator | h (m) | dt (s) | v dt / h | car mm | car m/s² | rail mm | rail m/s² | bridge mm | bridge m/s² | front max kN | front min kN | rear min kN | wheel load front kN |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    for kind in IrregularityKind::ALL {
+    for kind in IrregularityKind::PAPER_TYPES {
         for (name, integrator) in integrators {
             for &(h, dt) in grid {
                 let mut case = paper_case(kind);

@@ -19,7 +19,7 @@ fn floor(p: &PreparedCase, rhs: &[f64], b: &mut [f64]) {
 }
 
 fn main() {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let prepared = PreparedCase::new(&case).unwrap();
     let rhs: Vec<f64> = (0..prepared.track.dofs.len()).map(|i| ((i % 7) as f64 - 3.0) * 1e3).collect();
     let mut b = rhs.clone();

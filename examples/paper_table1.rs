@@ -42,9 +42,9 @@ fn run(kind: IrregularityKind, refine: bool) -> CasePeaks {
 }
 
 fn main() {
-    let preset: Vec<CasePeaks> = IrregularityKind::ALL.iter().map(|&k| run(k, false)).collect();
-    let fine: Vec<CasePeaks> = IrregularityKind::ALL.iter().map(|&k| run(k, true)).collect();
-    for (t, kind) in IrregularityKind::ALL.iter().enumerate() {
+    let preset: Vec<CasePeaks> = IrregularityKind::PAPER_TYPES.iter().map(|&k| run(k, false)).collect();
+    let fine: Vec<CasePeaks> = IrregularityKind::PAPER_TYPES.iter().map(|&k| run(k, true)).collect();
+    for (t, kind) in IrregularityKind::PAPER_TYPES.iter().enumerate() {
         println!("\n### Type {} ({kind:?})\n", t + 1);
         println!("| response | paper | vtb, paper mesh and step | diff | vtb, converged | diff |");
         println!("|---|---|---|---|---|---|");

@@ -25,7 +25,7 @@ use vtb::solve::PreparedCase;
 const LOAD_N: f64 = 134_764.875;
 
 fn deflection_under_load(with_dummy_slab: bool, element_m: f64) -> f64 {
-    let mut case = preset::paper_case(preset::IrregularityKind::Smooth);
+    let mut case = preset::paper_case(preset::IrregularityKind::SMOOTH);
     case.vehicle = common::moving_force(LOAD_N);
     if !with_dummy_slab {
         case.track.slab = None;

@@ -20,7 +20,7 @@ fn peaks(case: &Case) -> CasePeaks {
 /// The paper's smooth case at dt = 0.2 ms (34 steps per period of the 145 Hz wheelset
 /// bounce on its Hertz spring), average acceleration.
 fn smooth() -> Case {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.run.time_step_s = 2e-4;
     case.run.integrator = Integrator::AverageAcceleration;
     case
@@ -65,7 +65,7 @@ fn on_smooth_track_hertz_is_rigid_contact() {
 /// impact above the static load.
 #[test]
 fn at_a_dip_at_high_speed_the_wheel_lifts_off_and_lands() {
-    let mut case = paper_case(IrregularityKind::DipAndVoid);
+    let mut case = paper_case(IrregularityKind::DIP_AND_VOID);
     case.run.speed_m_per_s = 83.3;
     case.run.element_length_m = 0.1;
     case.run.time_step_s = 1e-4;
@@ -97,11 +97,11 @@ fn moving_forces_cannot_bounce() {
 /// 1780) / 2π = 145 Hz by hand) and is warned about, naming the frequency.
 #[test]
 fn a_coarse_step_for_the_contact_is_warned_about() {
-    let case = with_contact(paper_case(IrregularityKind::Smooth), ContactModel::Hertz);
+    let case = with_contact(paper_case(IrregularityKind::SMOOTH), ContactModel::Hertz);
     let warnings = vtb::solve::checks::check(&case).unwrap();
     let w = warnings.iter().find(|w| w.kind() == "coarse_for_contact").expect("a contact-step warning");
     let text = w.to_string();
     assert!(text.contains("145 Hz"), "{text}");
-    let rigid = vtb::solve::checks::check(&paper_case(IrregularityKind::Smooth)).unwrap();
+    let rigid = vtb::solve::checks::check(&paper_case(IrregularityKind::SMOOTH)).unwrap();
     assert!(rigid.iter().all(|w| w.kind() != "coarse_for_contact"));
 }

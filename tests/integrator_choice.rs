@@ -16,7 +16,7 @@ use vtb::{SimulationOptions, simulate};
 #[test]
 fn converged_peaks_are_the_same_for_both_schemes() {
     let run = |integrator| {
-        let mut case = paper_case(IrregularityKind::Smooth);
+        let mut case = paper_case(IrregularityKind::SMOOTH);
         case.run.time_step_s = 0.0005;
         case.run.integrator = integrator;
         simulate(&case, &SimulationOptions::default()).unwrap().peaks
@@ -30,7 +30,7 @@ fn converged_peaks_are_the_same_for_both_schemes() {
 
 #[test]
 fn coarse_step_without_damping_is_warned_about() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.run.time_step_s = 0.002; // 12 steps per period of the bridge's 41.7 Hz (below)
     assert!(vtb::solve::check(&case).unwrap().is_empty(), "the preset (damped) is not warned about");
     case.run.integrator = Integrator::AverageAcceleration;
@@ -52,7 +52,7 @@ fn time_step_too_coarse_for_the_acceleration_check_is_warned_about() {
     // EN 1990 A2 asks for frequencies up to max(30, 1.5 f1, f3) = 41.71 Hz; the paper's
     // 5 ms step gives 4.8 steps per period there (fewer than 10: warned), and average
     // acceleration's period error there is (ω dt/2)/atan(ω dt/2) - 1 = 12.9 %.
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let span = &case.layout.spans[0];
     let f = vtb::solve::deck_band::acceleration_check_frequency_hz(std::slice::from_ref(span));
     common::assert_close("frequency of interest", f, 41.71, 1e-3);

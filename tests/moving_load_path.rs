@@ -29,9 +29,9 @@ fn run(case: &Case, through_coupled_step: bool) -> CasePeaks {
 /// model with `P` known.
 #[test]
 fn the_load_path_is_the_coupled_step_with_known_forces() {
-    let mut car = paper_case(IrregularityKind::Dip);
+    let mut car = paper_case(IrregularityKind::DIP);
     car.run.vehicle_model = VehicleModel::MovingForces;
-    let mut axles = paper_case(IrregularityKind::Smooth);
+    let mut axles = paper_case(IrregularityKind::SMOOTH);
     axles.train.axles = [(0.0, 170.0), (3.0, 170.0), (14.0, 200.0), (17.0, 200.0)]
         .map(|(position_m, load_kn)| Axle { position_m, load_kn })
         .to_vec();
@@ -55,7 +55,7 @@ fn the_load_path_is_the_coupled_step_with_known_forces() {
 
 /// A simply supported span alone, no track: the EN 1991-2 moving-load model.
 fn bare_deck(span: Span, embankment_m: f64) -> Case {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.track.model = TrackModel::None;
     case.layout = Layout { left_embankment_m: embankment_m, spans: vec![span], right_embankment_m: embankment_m };
     case.irregularities = Irregularities::default();
@@ -275,7 +275,7 @@ fn the_modal_en_band_is_the_modal_series_of_the_modes_up_to_the_cut_off() {
 #[test]
 fn moving_forces_leave_the_contact_columns_empty() {
     use vtb::response::columns::{Needs, PEAK_COLUMNS};
-    let mut forces = paper_case(IrregularityKind::Dip);
+    let mut forces = paper_case(IrregularityKind::DIP);
     forces.run.vehicle_model = VehicleModel::MovingForces;
     let contact_columns: Vec<_> = PEAK_COLUMNS.iter().filter(|c| c.needs == Needs::Vehicle).collect();
     assert_eq!(contact_columns.len(), 8, "{:?}", contact_columns.iter().map(|c| c.name).collect::<Vec<_>>());
@@ -286,7 +286,7 @@ fn moving_forces_leave_the_contact_columns_empty() {
         }
         assert!(p.bridge_disp_mm() > 0.0);
     }
-    let vehicle = run(&paper_case(IrregularityKind::Dip), false);
+    let vehicle = run(&paper_case(IrregularityKind::DIP), false);
     // (No landing under rigid contact: that column is empty for the car as well.)
     for c in contact_columns.iter().filter(|c| c.name != "contact_impact_max_kn") {
         assert!(!(c.value)(&vehicle).is_nan(), "{} empty for the paper car", c.name);

@@ -22,7 +22,7 @@ fn peaks(kind: IrregularityKind) -> CasePeaks {
 
 #[test]
 fn smooth_track_against_the_paper() {
-    let p = peaks(IrregularityKind::Smooth);
+    let p = peaks(IrregularityKind::SMOOTH);
     common::assert_close("car body displacement (mm)", p.car_body_disp_mm(), 2.2280, 0.05);
     common::assert_close("bridge midpoint displacement (mm)", p.bridge_disp_mm(), 2.1170, 0.05);
     common::assert_close("front contact force (kN)", p.contact_front().max / 1e3, 135.30, 0.05);
@@ -31,7 +31,7 @@ fn smooth_track_against_the_paper() {
 
 #[test]
 fn what_each_irregularity_changes() {
-    let [smooth, dip, void, both] = IrregularityKind::ALL.map(peaks);
+    let [smooth, dip, void, both] = IrregularityKind::PAPER_TYPES.map(peaks);
     // A 1 m, 1 mm dip leaves the displacements of car body and bridge almost as they are
     // (paper: identical to 4 digits) ...
     common::assert_close("car body, dip vs smooth", dip.car_body_disp_mm(), smooth.car_body_disp_mm(), 0.01);

@@ -120,7 +120,7 @@ fn different_samples_are_uncorrelated() {
 /// axis), and German high disturbance shakes the car body more than a smooth track.
 #[test]
 fn a_case_on_random_track() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.run.time_step_s = 0.001;
     let smooth = simulate(&case, &SimulationOptions::default()).unwrap().peaks;
     case.irregularities.random = Some(random(NamedSpectrum::GermanHigh, 3));

@@ -30,7 +30,7 @@ fn sweep_dip(speed: f64, centre_m: f64) -> Case {
 
 /// The same at `advance` element lengths per step (studies/speed-sweep.toml now: 0.125).
 fn sweep_dip_at(speed: f64, centre_m: f64, advance: f64) -> Case {
-    let mut c = paper_case(IrregularityKind::Dip);
+    let mut c = paper_case(IrregularityKind::DIP);
     c.run.speed_m_per_s = speed;
     c.run.max_advance_per_step = Some(advance);
     c.irregularities.dips[0].centre_m = centre_m;
@@ -65,7 +65,7 @@ fn a_micrometre_move_of_the_dip_changes_no_peak_by_a_percent() {
 
 #[test]
 fn peaks_come_from_the_passage_window() {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let p = peaks(&case);
     // The front wheel starts at 25 m (5 m margin + 20 m between first and last wheel) at
     // 27.78 m/s; it is 10 m before the bridge (45 m) at t = 10 / 27.78 = 0.36 s.
@@ -96,7 +96,7 @@ fn peaks_come_from_the_passage_window() {
 fn rigid_contact_in_tension_is_reported() {
     // Dip and void at 83.3 m/s, 0.1 m elements, dt = 0.5 ms: the rigid contact pulls the
     // wheel down onto the rail (about -19 kN).
-    let mut c = paper_case(IrregularityKind::DipAndVoid);
+    let mut c = paper_case(IrregularityKind::DIP_AND_VOID);
     c.run.speed_m_per_s = 83.3;
     c.run.element_length_m = 0.1;
     c.run.time_step_s = 5e-4;
@@ -109,14 +109,14 @@ fn rigid_contact_in_tension_is_reported() {
     let note = p.contact_loss_note().unwrap();
     assert!(note.contains("contact lost") && note.contains("validity"), "{note}");
 
-    let smooth = peaks(&paper_case(IrregularityKind::Smooth));
+    let smooth = peaks(&paper_case(IrregularityKind::SMOOTH));
     assert_eq!(smooth.contact_loss_s, 0.0);
     assert!(smooth.first_contact_loss.is_none() && smooth.contact_loss_note().is_none());
 }
 
 #[test]
 fn the_en_band_of_the_paper_span_and_its_deck_acceleration() {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let band = vtb::solve::deck_band::acceleration_band(&case.layout.spans);
     // max(30 Hz, 1.5 f1 = 6.96 Hz, f3 = 41.75 Hz) = f3; stop at 1.5 f3 (< f4 = 74.2 Hz).
     common::assert_close("cut-off (Hz)", band.keep_up_to_hz, 9.0 * 4.639, 1e-3);
@@ -146,7 +146,7 @@ fn the_en_band_of_the_paper_span_and_its_deck_acceleration() {
 fn the_window_takes_in_a_rail_point_on_the_embankment() {
     // A transition study: the rail observed 20 m before the bridge (at 25 m). The window
     // must open 10 m before that point, not 10 m before the bridge.
-    let mut case = paper_case(IrregularityKind::Dip);
+    let mut case = paper_case(IrregularityKind::DIP);
     case.layout.left_embankment_m = 60.0;
     case.observation.rail_point_m = Some(40.0);
     case.irregularities.dips[0].centre_m = 40.0;
@@ -183,7 +183,7 @@ fn the_dip_shift_does_not_matter_with_wilson_theta_either() {
 
 #[test]
 fn the_whole_run_window_draws_no_window_warning() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.observation.peak_window = PeakWindow::WholeRun;
     let warnings = vtb::solve::check(&case).unwrap();
     assert!(warnings.iter().all(|w| w.kind() != "window_opens_at_start"), "{warnings:?}");

@@ -65,7 +65,7 @@ fn generalized_alpha_integrates_the_divergent_case() {
 #[test]
 fn the_energy_balance_closes_on_the_paper_case() {
     let run = |dt: f64| {
-        let mut case = paper_case(IrregularityKind::DipAndVoid);
+        let mut case = paper_case(IrregularityKind::DIP_AND_VOID);
         case.run.time_step_s = dt;
         simulate(&case, &SimulationOptions::default()).unwrap().peaks.energy_balance_error
     };
@@ -80,7 +80,7 @@ fn the_energy_balance_closes_on_the_paper_case() {
 #[test]
 fn generalized_alpha_agrees_with_newmark_when_refined() {
     let run = |integrator| {
-        let mut case = paper_case(IrregularityKind::DipAndVoid);
+        let mut case = paper_case(IrregularityKind::DIP_AND_VOID);
         case.run.time_step_s = 0.0005;
         case.run.integrator = integrator;
         simulate(&case, &SimulationOptions::default()).unwrap().peaks

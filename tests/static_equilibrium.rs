@@ -12,7 +12,7 @@ use vtb::solve::PreparedCase;
 
 #[test]
 fn contact_forces_sum_to_the_weight() {
-    for kind in preset::IrregularityKind::ALL {
+    for kind in preset::IrregularityKind::PAPER_TYPES {
         let case = preset::paper_case(kind);
         let prepared = PreparedCase::new(&case).unwrap();
         let weight = RigidVehicle::from_vehicle(&case.vehicle).weight_n();
@@ -37,7 +37,7 @@ fn contact_forces_sum_to_the_weight() {
 /// t = 0 (docs/paper-table1.md, "Start"); it is gone at 1 ms.
 #[test]
 fn no_start_up_transient_on_a_uniform_track() {
-    let mut case = preset::paper_case(preset::IrregularityKind::Smooth);
+    let mut case = preset::paper_case(preset::IrregularityKind::SMOOTH);
     case.layout.spans.clear();
     case.run.time_step_s = 0.001;
     let r = vtb::simulate(&case, &vtb::SimulationOptions::default()).unwrap();

@@ -13,7 +13,7 @@ use vtb::{SimulationOptions, simulate};
 /// contact forces carry the train's weight, 3 x 54,950 kg x 9.81 m/s², to 1e-9.
 #[test]
 fn a_standing_train_is_carried_by_its_wheels() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.train.count = 3;
     case.train.coupling_distance_m = 5.0;
     case.layout.left_embankment_m = 80.0;
@@ -32,7 +32,7 @@ fn a_standing_train_is_carried_by_its_wheels() {
 /// v²/2|a| = 37.5 m and the run ends there, after v/|a| = 5 s.
 #[test]
 fn accelerating_and_braking_keep_the_static_load() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     case.layout = Layout { left_embankment_m: 100.0, spans: vec![], right_embankment_m: 100.0 };
     // Peaks over the whole run: the braking train stops (at 62.5 m) short of the track
     // midpoint, where the rail is observed by default.
@@ -62,7 +62,7 @@ fn accelerating_and_braking_keep_the_static_load() {
 #[test]
 fn wilson_theta_agrees_with_newmark_when_refined() {
     let run = |integrator| {
-        let mut case = paper_case(IrregularityKind::Smooth);
+        let mut case = paper_case(IrregularityKind::SMOOTH);
         case.run.time_step_s = 0.0005;
         case.run.integrator = integrator;
         simulate(&case, &SimulationOptions::default()).unwrap().peaks
@@ -95,7 +95,7 @@ fn a_train_of_equal_cars_resonates_where_theory_says() {
     let acc: Vec<f64> = speeds
         .iter()
         .map(|&v| {
-            let mut case = paper_case(IrregularityKind::Smooth);
+            let mut case = paper_case(IrregularityKind::SMOOTH);
             case.train.count = 6;
             case.train.coupling_distance_m = 5.0;
             case.layout = Layout { left_embankment_m: 160.0, spans: vec![span], right_embankment_m: 160.0 };
@@ -117,7 +117,7 @@ fn a_train_of_equal_cars_resonates_where_theory_says() {
 /// the track middle) deflects like the second by symmetry of the passage, within 5 %.
 #[test]
 fn several_bridge_points_on_a_continuous_bridge() {
-    let mut case = paper_case(IrregularityKind::Smooth);
+    let mut case = paper_case(IrregularityKind::SMOOTH);
     let mut span = preset::paper_span();
     span.continuous_with_next = true;
     let mut second = preset::paper_span();

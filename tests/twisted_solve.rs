@@ -15,7 +15,7 @@ use vtb::solve::integrator::Scheme;
 
 #[test]
 fn the_twisted_solve_of_the_paper_matrix_is_backward_stable_as_the_top_down_one() {
-    let case = paper_case(IrregularityKind::Smooth);
+    let case = paper_case(IrregularityKind::SMOOTH);
     let prepared = PreparedCase::new(&case).unwrap();
     let track = &prepared.track;
     let (a0, a1) = Scheme::new(&case.run.integrator, case.time_step_s(0.0)).matrix_coefficients();

@@ -15,7 +15,7 @@ fn refused(case: &Case) -> String {
 }
 
 fn with(f: impl FnOnce(&mut Case)) -> Case {
-    let mut c = paper_case(IrregularityKind::Smooth);
+    let mut c = paper_case(IrregularityKind::SMOOTH);
     f(&mut c);
     c
 }

@@ -71,7 +71,6 @@ fn study_warnings(study: &Study) -> Vec<WarningNote> {
     case_warnings(&study.cases, &shared_warnings(&study.cases))
 }
 
-
 /// Writes the finished table of `cases` into `folder`; its verdict (the bounds, the failed
 /// cases, the warnings), for [`report_verdict`] once the caller is done. `extra_warnings`
 /// are the run's own (a journal that could not be written).

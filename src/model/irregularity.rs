@@ -146,74 +146,144 @@ impl Irregularities {
     }
 }
 
-/// The kinds of irregularity a case can have, the four types of the paper's Table 1
-/// (1 smooth, 2 dip, 3 void, 4 dip and void); a study names them by
-/// [`IrregularityKind::NAMES`].
+/// A kind of track defect, which a study's `irregularity` names alone or joined with
+/// others: each has its own parameters (a dip's depth, length and centre; a void's start,
+/// length and layer; a random profile's spectrum and sample).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum IrregularityKind {
-    Smooth,
-    Dip,
-    Void,
-    DipAndVoid,
-    /// A random profile (`irregularities.random`), alone or with the local defects.
+pub enum Defect {
+    /// A random profile (`irregularities.random`) along the whole track.
     Random,
-    RandomAndDip,
-    RandomAndVoid,
-    RandomAndDipAndVoid,
+    /// A local cosine dip in the rail surface.
+    Dip,
+    /// A support void.
+    Void,
+}
+
+impl Defect {
+    /// Every defect, in the order a kind's name lists them (`random_and_dip_and_void`).
+    pub const ALL: [Defect; 3] = [Defect::Random, Defect::Dip, Defect::Void];
+
+    /// Its name in a study.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Defect::Random => "random",
+            Defect::Dip => "dip",
+            Defect::Void => "void",
+        }
+    }
+
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+/// Which defects a case has, as a set. A study names it `smooth` (none) or by its
+/// defects' names joined by `_and_`, in any order (`dip_and_void`, `random_and_dip`);
+/// the paper's four types of Table 1 are [`IrregularityKind::PAPER_TYPES`]. A new defect
+/// is one variant of [`Defect`], not a doubling of the kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IrregularityKind {
+    /// One bit per [`Defect`].
+    defects: u8,
 }
 
 impl IrregularityKind {
-    /// The paper's four types (its Table 1).
-    pub const ALL: [IrregularityKind; 4] = [Self::Smooth, Self::Dip, Self::Void, Self::DipAndVoid];
+    pub const SMOOTH: Self = Self::of(&[]);
+    pub const DIP: Self = Self::of(&[Defect::Dip]);
+    pub const VOID: Self = Self::of(&[Defect::Void]);
+    pub const DIP_AND_VOID: Self = Self::of(&[Defect::Dip, Defect::Void]);
+    pub const RANDOM: Self = Self::of(&[Defect::Random]);
 
-    /// Every kind, in declaration order.
-    pub const EVERY: [IrregularityKind; 8] = [
-        Self::Smooth,
-        Self::Dip,
-        Self::Void,
-        Self::DipAndVoid,
-        Self::Random,
-        Self::RandomAndDip,
-        Self::RandomAndVoid,
-        Self::RandomAndDipAndVoid,
-    ];
+    /// The paper's four types (its Table 1): 1 smooth, 2 dip, 3 void, 4 dip and void.
+    pub const PAPER_TYPES: [IrregularityKind; 4] = [Self::SMOOTH, Self::DIP, Self::VOID, Self::DIP_AND_VOID];
 
-    /// The names a study gives them, in the order of [`IrregularityKind::EVERY`].
-    pub const NAMES: [&'static str; 8] = [
-        "smooth",
-        "dip",
-        "void",
-        "dip_and_void",
-        "random",
-        "random_and_dip",
-        "random_and_void",
-        "random_and_dip_and_void",
-    ];
+    /// The set of `defects`.
+    pub const fn of(defects: &[Defect]) -> Self {
+        let mut bits = 0;
+        let mut k = 0;
+        while k < defects.len() {
+            bits |= defects[k].bit();
+            k += 1;
+        }
+        Self { defects: bits }
+    }
 
-    pub fn parse(s: &str) -> Option<Self> {
-        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::EVERY[i])
+    pub fn has(self, defect: Defect) -> bool {
+        self.defects & defect.bit() != 0
     }
 
     pub fn has_random(self) -> bool {
-        matches!(self, Self::Random | Self::RandomAndDip | Self::RandomAndVoid | Self::RandomAndDipAndVoid)
-    }
-
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
+        self.has(Defect::Random)
     }
 
     pub fn has_dip(self) -> bool {
-        matches!(self, Self::Dip | Self::DipAndVoid | Self::RandomAndDip | Self::RandomAndDipAndVoid)
+        self.has(Defect::Dip)
     }
 
     pub fn has_void(self) -> bool {
-        matches!(self, Self::Void | Self::DipAndVoid | Self::RandomAndVoid | Self::RandomAndDipAndVoid)
+        self.has(Defect::Void)
+    }
+
+    /// Its defects, in the order of [`Defect::ALL`].
+    pub fn defects(self) -> impl Iterator<Item = Defect> {
+        Defect::ALL.into_iter().filter(move |d| self.has(*d))
+    }
+
+    /// Its name: `smooth`, or the defects' names in the order of [`Defect::ALL`] joined
+    /// by `_and_`.
+    pub fn name(self) -> String {
+        if self.defects == 0 {
+            return "smooth".into();
+        }
+        self.defects().map(Defect::name).collect::<Vec<_>>().join("_and_")
+    }
+
+    /// The kind a study names: `smooth`, or defects joined by `_and_`, each once.
+    pub fn parse(s: &str) -> Option<Self> {
+        if s == "smooth" {
+            return Some(Self::SMOOTH);
+        }
+        let mut kind = Self::SMOOTH;
+        for word in s.split("_and_") {
+            let defect = Defect::ALL.into_iter().find(|d| d.name() == word)?;
+            if kind.has(defect) {
+                return None;
+            }
+            kind.defects |= defect.bit();
+        }
+        Some(kind)
+    }
+
+    /// Every kind's name, for a message: `smooth`, then each set of defects.
+    pub fn names() -> Vec<String> {
+        let mut kinds: Vec<Self> = (0..1u8 << Defect::ALL.len()).map(|bits| Self { defects: bits }).collect();
+        // Fewer defects first, then in the order of their first defect.
+        kinds.sort_by_key(|k| (k.defects.count_ones(), k.defects().map(|d| d as u8).collect::<Vec<_>>()));
+        kinds.into_iter().map(Self::name).collect()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kinds_are_sets_of_defects() {
+        assert_eq!(IrregularityKind::parse("dip_and_void"), Some(IrregularityKind::DIP_AND_VOID));
+        assert_eq!(IrregularityKind::parse("void_and_dip"), Some(IrregularityKind::DIP_AND_VOID));
+        assert_eq!(IrregularityKind::DIP_AND_VOID.name(), "dip_and_void");
+        assert_eq!(IrregularityKind::parse("random_and_dip_and_void").map(|k| k.defects().count()), Some(3));
+        assert_eq!(IrregularityKind::parse("smooth"), Some(IrregularityKind::SMOOTH));
+        for bad in ["dip_and_dip", "bump", "dip_and", "", "smooth_and_dip"] {
+            assert_eq!(IrregularityKind::parse(bad), None, "{bad}");
+        }
+        let names = IrregularityKind::names();
+        assert_eq!(names.len(), 8);
+        assert_eq!(&names[..4], ["smooth", "random", "dip", "void"]);
+        for n in &names {
+            assert_eq!(IrregularityKind::parse(n).map(IrregularityKind::name).as_deref(), Some(n.as_str()));
+        }
+    }
 
     #[test]
     fn dip_has_its_depth_at_the_centre_and_is_smooth_at_the_ends() {

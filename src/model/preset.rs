@@ -123,10 +123,10 @@ pub fn paper_irregularities(kind: IrregularityKind) -> Irregularities {
 /// matches which row; docs/paper-table1.md why some differ): per type, the values of
 /// [`PAPER_TABLE1_COLUMNS`].
 pub const PAPER_TABLE1: [(IrregularityKind, [f64; 7]); 4] = [
-    (IrregularityKind::Smooth, [2.228, 0.0196, 2.407, 7.316, 2.117, 0.0447, 135.3]),
-    (IrregularityKind::Dip, [2.228, 0.0249, 2.686, 21.88, 2.117, 0.346, 138.3]),
-    (IrregularityKind::Void, [2.633, 0.0237, 3.469, 8.026, 2.677, 0.1058, 135.4]),
-    (IrregularityKind::DipAndVoid, [2.633, 0.0237, 3.78, 27.18, 2.678, 0.4043, 139.6]),
+    (IrregularityKind::SMOOTH, [2.228, 0.0196, 2.407, 7.316, 2.117, 0.0447, 135.3]),
+    (IrregularityKind::DIP, [2.228, 0.0249, 2.686, 21.88, 2.117, 0.346, 138.3]),
+    (IrregularityKind::VOID, [2.633, 0.0237, 3.469, 8.026, 2.677, 0.1058, 135.4]),
+    (IrregularityKind::DIP_AND_VOID, [2.633, 0.0237, 3.78, 27.18, 2.678, 0.4043, 139.6]),
 ];
 
 /// The columns of [`PAPER_TABLE1`]'s values, in order: car body, rail and bridge

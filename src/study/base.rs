@@ -11,8 +11,8 @@ use serde_json::Value;
 pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case> {
     let at_preset = [Step::Key("base"), Step::Key("preset")];
     let case = match base.get("preset") {
-        None => preset::paper_case(preset::IrregularityKind::Smooth),
-        Some(toml::Value::String(s)) if s == "paper" => preset::paper_case(preset::IrregularityKind::Smooth),
+        None => preset::paper_case(preset::IrregularityKind::SMOOTH),
+        Some(toml::Value::String(s)) if s == "paper" => preset::paper_case(preset::IrregularityKind::SMOOTH),
         Some(toml::Value::String(s)) => {
             let hint = did_you_mean(s, ["paper"]);
             report.value(&at_preset, "preset", format!("unknown preset `{s}`{hint}; built in: paper"));

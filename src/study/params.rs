@@ -235,9 +235,12 @@ impl Param {
 /// Checks one value for a parameter: its type, and for words, that vtb knows it.
 pub fn check_value(param: &Param, value: &AxisValue) -> Result<(), String> {
     match (param, value) {
-        (Param::Irregularity, AxisValue::Text(s)) => IrregularityKind::parse(s)
-            .map(|_| ())
-            .ok_or_else(|| format!("unknown irregularity `{s}`, expected one of {:?}", IrregularityKind::NAMES)),
+        (Param::Irregularity, AxisValue::Text(s)) => IrregularityKind::parse(s).map(|_| ()).ok_or_else(|| {
+            format!(
+                "unknown irregularity `{s}`, expected `smooth` or defects joined by `_and_`: one of {:?}",
+                IrregularityKind::names()
+            )
+        }),
         (Param::Integrator, AxisValue::Text(s)) => integrator(s).map(|_| ()),
         (Param::VoidLayer, AxisValue::Text(s)) => match s.as_str() {
             "continuous" | "pads" => Ok(()),
@@ -486,7 +489,7 @@ fn irregularities(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<Irr
         case.irregularities
             .random
             .clone()
-            .or_else(|| crate::model::preset::paper_irregularities(IrregularityKind::Random).random)
+            .or_else(|| crate::model::preset::paper_irregularities(IrregularityKind::RANDOM).random)
             .expect("the preset's random kind has a profile")
     });
     Ok(Irregularities { dips: dip.into_iter().collect(), voids: void.into_iter().collect(), random })
@@ -499,7 +502,7 @@ mod tests {
 
     #[test]
     fn paths_set_numbers_and_refuse_unknown_fields() {
-        let base = paper_case(IrregularityKind::Smooth);
+        let base = paper_case(IrregularityKind::SMOOTH);
         let c = apply(&base, &[(Param::parse("layout.spans.0.damping_ratio"), AxisValue::Number(0.01))]).unwrap();
         assert_eq!(c.layout.spans[0].damping(), 0.01);
         let err =
@@ -515,7 +518,7 @@ mod tests {
 
     #[test]
     fn counts_take_whole_numbers_only() {
-        let base = paper_case(IrregularityKind::Smooth);
+        let base = paper_case(IrregularityKind::SMOOTH);
         let c = apply(&base, &[(Param::parse("train.count"), AxisValue::Number(3.0))]).unwrap();
         assert_eq!(c.train.count, 3);
         let err = apply(&base, &[(Param::parse("train.count"), AxisValue::Number(2.5))]).unwrap_err().message;
@@ -526,7 +529,7 @@ mod tests {
 
     #[test]
     fn kmh_and_ms_give_the_same_case() {
-        let base = paper_case(IrregularityKind::Smooth);
+        let base = paper_case(IrregularityKind::SMOOTH);
         let a = apply(&base, &[(Param::SpeedKmh, AxisValue::Number(72.0))]).unwrap();
         let b = apply(&base, &[(Param::SpeedMs, AxisValue::Number(20.0))]).unwrap();
         assert_eq!(a, b);
@@ -534,8 +537,9 @@ mod tests {
 
     #[test]
     fn paper_types_from_words() {
-        let base = paper_case(IrregularityKind::Smooth);
-        for (word, kind) in IrregularityKind::NAMES.iter().zip(IrregularityKind::ALL) {
+        let base = paper_case(IrregularityKind::SMOOTH);
+        for kind in IrregularityKind::PAPER_TYPES {
+            let word = kind.name();
             let c = apply(&base, &[(Param::Irregularity, AxisValue::Text(word.to_string()))]).unwrap();
             assert_eq!(c.irregularities, crate::model::preset::paper_irregularities(kind), "{word}");
         }
