@@ -9,6 +9,7 @@ pub mod json_float;
 pub mod outcome;
 pub mod peaks;
 pub mod schema;
+pub mod statistics;
 
 pub use histories::Histories;
 pub use outcome::CaseOutcome;

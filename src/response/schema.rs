@@ -8,13 +8,14 @@
 //! - each extra bridge observation point's signals, [`POINT_SIGNALS`]
 //!   (`bridge_p<k>_<suffix>`), and each vehicle's of a train, [`VEHICLE_SIGNALS`]
 //!   (`vehicle<k>_<suffix>`);
-//! - the statistics over random-track samples, [`Statistic`] (`<peak>_<statistic>`);
+//! - the statistics over random-track samples, [`STATISTICS`] (`<peak>_<statistic>`);
 //! - everything else is a study parameter, named by the study ([`Column::Param`]).
 //!
 //! A new column of any kind is one entry in one of these lists.
 
 use super::CasePeaks;
 pub use super::columns::{Needs, PEAK_COLUMNS, PeakColumn, peak_column};
+pub use super::statistics::{STATISTICS, Statistic};
 use std::borrow::Cow;
 
 /// A column of a peaks or statistics table.
@@ -42,7 +43,7 @@ pub enum Column {
     /// statistics table.
     Statistic {
         peak: &'static PeakColumn,
-        statistic: Statistic,
+        statistic: &'static Statistic,
     },
 }
 
@@ -199,69 +200,6 @@ pub const VEHICLE_SIGNALS: &[VehicleSignal] = &[
     },
 ];
 
-/// A statistic over the random-track samples of a row of the statistics table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Statistic {
-    Mean,
-    /// Sample standard deviation (n - 1).
-    Std,
-    Min,
-    Max,
-    /// Median (type-7 quantile).
-    P50,
-    /// 95th percentile (type-7 quantile).
-    P95,
-    /// One-sided 95 % upper confidence bound of the 95th percentile (Wilks).
-    P95Upper95,
-}
-
-impl Statistic {
-    /// Every statistic, in the statistics table's order.
-    pub const ALL: [Statistic; 7] = [
-        Statistic::Mean,
-        Statistic::Std,
-        Statistic::Min,
-        Statistic::Max,
-        Statistic::P50,
-        Statistic::P95,
-        Statistic::P95Upper95,
-    ];
-
-    /// Its name: in a bound's `statistic`, and as a column's suffix (`<peak>_<name>`).
-    pub const fn name(self) -> &'static str {
-        match self {
-            Statistic::Mean => "mean",
-            Statistic::Std => "std",
-            Statistic::Min => "min",
-            Statistic::Max => "max",
-            Statistic::P50 => "p50",
-            Statistic::P95 => "p95",
-            Statistic::P95Upper95 => "p95_upper95",
-        }
-    }
-
-    pub const fn words(self) -> &'static str {
-        match self {
-            Statistic::Mean => "Mean",
-            Statistic::Std => "Standard deviation",
-            Statistic::Min => "Smallest value",
-            Statistic::Max => "Largest value",
-            Statistic::P50 => "Median",
-            Statistic::P95 => "95th percentile",
-            Statistic::P95Upper95 => "One-sided 95 % upper confidence bound of the 95th percentile",
-        }
-    }
-
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == name)
-    }
-
-    /// The statistics' names, for a message.
-    pub fn names() -> Vec<&'static str> {
-        Self::ALL.iter().map(|s| s.name()).collect()
-    }
-}
-
 impl Column {
     /// The column of that name: a fixed, peak, peak-time, point, vehicle or statistics
     /// column if the name is one, else a study parameter.
@@ -276,11 +214,11 @@ impl Column {
             return Column::PeakTime(c);
         }
         // Longest suffix first, so that `_p95_upper95` is not read as `_p95` of another.
-        let mut statistics = Statistic::ALL;
-        statistics.sort_by_key(|s| std::cmp::Reverse(s.name().len()));
+        let mut statistics: Vec<&'static Statistic> = STATISTICS.iter().collect();
+        statistics.sort_by_key(|s| std::cmp::Reverse(s.name.len()));
         for statistic in statistics {
             if let Some(peak) =
-                name.strip_suffix(statistic.name()).and_then(|b| b.strip_suffix('_')).and_then(peak_column)
+                name.strip_suffix(statistic.name).and_then(|b| b.strip_suffix('_')).and_then(peak_column)
             {
                 return Column::Statistic { peak, statistic };
             }
@@ -307,7 +245,7 @@ impl Column {
             Column::PeakTime(c) => Cow::Owned(format!("{}_t_s", c.name)),
             Column::Point { point, signal } => Cow::Owned(format!("bridge_p{point}_{}", signal.suffix)),
             Column::Vehicle { vehicle, signal } => Cow::Owned(format!("vehicle{vehicle}_{}", signal.suffix)),
-            Column::Statistic { peak, statistic } => Cow::Owned(format!("{}_{}", peak.name, statistic.name())),
+            Column::Statistic { peak, statistic } => Cow::Owned(format!("{}_{}", peak.name, statistic.name)),
         }
     }
 
@@ -337,7 +275,7 @@ impl Column {
             Column::Point { point, signal } => format!("Bridge {} at observation point {point}", signal.words),
             Column::Vehicle { vehicle, signal } => format!("Vehicle {vehicle} of the train: {}", signal.words),
             Column::Statistic { peak, statistic } => {
-                format!("{} over the random-track samples: {}", statistic.words(), lowercase_first(peak.label))
+                format!("{} over the random-track samples: {}", statistic.words, lowercase_first(peak.label))
             }
         })
     }
@@ -427,7 +365,7 @@ mod tests {
         for c in PEAK_COLUMNS {
             columns.push(Column::Peak(c));
             columns.push(Column::PeakTime(c));
-            columns.extend(Statistic::ALL.map(|statistic| Column::Statistic { peak: c, statistic }));
+            columns.extend(STATISTICS.iter().map(|statistic| Column::Statistic { peak: c, statistic }));
         }
         columns.extend(POINT_SIGNALS.iter().map(|signal| Column::Point { point: 2, signal }));
         columns.extend(VEHICLE_SIGNALS.iter().map(|signal| Column::Vehicle { vehicle: 11, signal }));

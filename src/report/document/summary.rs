@@ -109,7 +109,7 @@ pub fn statistics_section(stats: &PeakTable, parameters: &[String]) -> String {
         .iter()
         .filter(|c| c.sample_summary)
         .filter(|&peak| {
-            let mean = Column::Statistic { peak, statistic: Statistic::Mean };
+            let mean = Column::Statistic { peak, statistic: Statistic::named("mean") };
             stats.numbers_of(&mean).is_some_and(|v| v.iter().any(|x| x.is_some()))
         })
         .map(|c| c.name)
@@ -138,12 +138,12 @@ pub fn statistics_section(stats: &PeakTable, parameters: &[String]) -> String {
             .collect();
         cells.push(n.get(r).map_or(String::new(), |n| n.to_string()));
         for c in &shown {
-            let get = |stat: Statistic| stats.numbers(&format!("{c}_{}", stat.name())).and_then(|v| v.get(r));
+            let get = |stat: &str| stats.numbers(&format!("{c}_{stat}")).and_then(|v| v.get(r));
             cells.push(format!(
                 "{} / {} / {}",
-                fmt(get(Statistic::Mean)),
-                fmt(get(Statistic::P95)),
-                fmt(get(Statistic::P95Upper95))
+                fmt(get(Statistic::named("mean").name)),
+                fmt(get(Statistic::named("p95").name)),
+                fmt(get(Statistic::named("p95_upper95").name))
             ));
         }
         let _ = writeln!(s, "| {} |", cells.join(" | "));
