@@ -62,14 +62,44 @@ pub enum Fixed {
     SampleCount,
 }
 
-/// A fixed column: its name, unit and meaning.
+/// A fixed column: its name, unit and meaning, and for a column that each case's peaks
+/// fill, how.
 pub struct FixedColumn {
     pub fixed: Fixed,
     pub name: &'static str,
     /// `1` for a count, empty for words.
     pub unit: &'static str,
     pub words: &'static str,
+    /// How a case's peaks give its cell (`None`: the table makes the column itself, from
+    /// the study, the case or its outcome).
+    pub of_case: Option<CaseValue>,
 }
+
+/// How a case's peaks give a fixed column's cell.
+#[derive(Clone, Copy)]
+pub enum CaseValue {
+    /// A time (s), rounded to the resolution of the case's time step.
+    Time(fn(&CasePeaks) -> f64),
+}
+
+/// The fixed columns that each case's peaks fill, in the tables' order (after the peak
+/// times).
+pub fn case_fixed_columns() -> impl Iterator<Item = (&'static FixedColumn, CaseValue)> {
+    FIXED_COLUMNS.iter().filter_map(|c| c.of_case.map(|v| (c, v)))
+}
+
+/// How many fixed columns each case's peaks fill.
+pub const N_CASE_FIXED: usize = {
+    let mut n = 0;
+    let mut k = 0;
+    while k < FIXED_COLUMNS.len() {
+        if FIXED_COLUMNS[k].of_case.is_some() {
+            n += 1;
+        }
+        k += 1;
+    }
+    n
+};
 
 /// Every fixed column, once.
 pub const FIXED_COLUMNS: &[FixedColumn] = &[
@@ -78,35 +108,52 @@ pub const FIXED_COLUMNS: &[FixedColumn] = &[
         name: "case_index",
         unit: "1",
         words: "Position of the case in the study's expansion order",
+        of_case: None,
     },
-    FixedColumn { fixed: Fixed::Case, name: "case", unit: "", words: "The case's name" },
-    FixedColumn { fixed: Fixed::Status, name: "status", unit: "", words: "ok, or failed (the message says why)" },
+    FixedColumn { fixed: Fixed::Case, name: "case", unit: "", words: "The case's name", of_case: None },
+    FixedColumn {
+        fixed: Fixed::Status,
+        name: "status",
+        unit: "",
+        words: "ok, or failed (the message says why)",
+        of_case: None,
+    },
     FixedColumn {
         fixed: Fixed::Message,
         name: "message",
         unit: "",
         words: "What is particular to this case: contact loss, its own warnings, or why it failed",
+        of_case: None,
     },
     FixedColumn {
         fixed: Fixed::WindowStart,
         name: "peak_window_start_s",
         unit: "s",
         words: "Start of the peak window (s)",
+        of_case: Some(CaseValue::Time(|p| p.window_start_s)),
     },
-    FixedColumn { fixed: Fixed::WindowEnd, name: "peak_window_end_s", unit: "s", words: "End of the peak window (s)" },
+    FixedColumn {
+        fixed: Fixed::WindowEnd,
+        name: "peak_window_end_s",
+        unit: "s",
+        words: "End of the peak window (s)",
+        of_case: Some(CaseValue::Time(|p| p.window_end_s)),
+    },
     FixedColumn {
         fixed: Fixed::BridgeN0,
         name: "bridge_n0_hz",
         unit: "Hz",
         words: "Bridge first bending frequency n0 (Hz)",
+        of_case: None,
     },
     FixedColumn {
         fixed: Fixed::BridgeN3,
         name: "bridge_n3_hz",
         unit: "Hz",
         words: "Bridge third bending frequency n3 (Hz)",
+        of_case: None,
     },
-    FixedColumn { fixed: Fixed::SampleCount, name: "n", unit: "1", words: "Samples in the row" },
+    FixedColumn { fixed: Fixed::SampleCount, name: "n", unit: "1", words: "Samples in the row", of_case: None },
 ];
 
 impl Fixed {

@@ -14,7 +14,9 @@
 use super::number::round_time_s;
 use super::spill::{RowAt, RowSpill};
 use super::{ColumnData, Interner, Numbers, PeakTable, Text};
-use crate::response::schema::{Column, Fixed, PEAK_COLUMNS, POINT_SIGNALS, Status, VEHICLE_SIGNALS};
+use crate::response::schema::{
+    CaseValue, Column, Fixed, N_CASE_FIXED, PEAK_COLUMNS, POINT_SIGNALS, Status, VEHICLE_SIGNALS, case_fixed_columns,
+};
 use crate::response::{CaseOutcome, CasePeaks};
 use crate::study::{Study, StudyCase};
 use std::collections::{HashMap, HashSet};
@@ -31,8 +33,8 @@ enum Cell {
     Peak(usize),
     /// The time (s) of peak column `k`'s value.
     PeakTime(usize),
-    /// The peak window's start (0) or end (1), s.
-    Window(usize),
+    /// Fixed column `j` of those each case's peaks fill ([`case_fixed_columns`]).
+    Fixed(usize),
     /// Signal `j` of [`POINT_SIGNALS`] of extra bridge point `k` (from 1).
     Point(usize, usize),
     /// Signal `j` of [`VEHICLE_SIGNALS`] of vehicle `k`.
@@ -43,7 +45,7 @@ enum Cell {
 #[derive(Debug, Clone, PartialEq)]
 struct RowNumbers {
     /// Each peak column's value, then each one's time (s, rounded to the case's time
-    /// step), the peak window's start and end (s), [`PER_POINT`] numbers per extra
+    /// step), the fixed columns the case fills ([`N_CASE_FIXED`]), [`PER_POINT`] numbers per extra
     /// bridge point, [`PER_VEHICLE`] per vehicle.
     numbers: Box<[f64]>,
     /// Bridge points observed (the first is the main one).
@@ -53,7 +55,7 @@ struct RowNumbers {
 }
 
 /// Where the extra bridge points' numbers start.
-const POINTS_AT: usize = 2 * PEAK_COLUMNS.len() + 2;
+const POINTS_AT: usize = 2 * PEAK_COLUMNS.len() + N_CASE_FIXED;
 
 impl RowNumbers {
     /// The numbers of a case's peaks, with its time step `dt` (s) to round the times to.
@@ -65,7 +67,9 @@ impl RowNumbers {
         );
         numbers.extend(PEAK_COLUMNS.iter().map(|c| (c.value)(p)));
         numbers.extend(PEAK_COLUMNS.iter().map(|c| time((c.time)(p))));
-        numbers.extend([time(p.window_start_s), time(p.window_end_s)]);
+        numbers.extend(case_fixed_columns().map(|(_, value)| match value {
+            CaseValue::Time(t) => time(t(p)),
+        }));
         for k in 1..p.bridge_disp.len() {
             numbers.extend(POINT_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
         }
@@ -85,7 +89,7 @@ impl RowNumbers {
         let at = match cell {
             Cell::Peak(k) => k,
             Cell::PeakTime(k) => PEAK_COLUMNS.len() + k,
-            Cell::Window(j) => 2 * PEAK_COLUMNS.len() + j,
+            Cell::Fixed(j) => 2 * PEAK_COLUMNS.len() + j,
             Cell::Point(k, j) => {
                 if !(1..self.n_points).contains(&k) {
                     return None;
@@ -183,7 +187,7 @@ pub struct TableRows {
     /// A warning every case of the study has is the study's: given once, in the summary
     /// (computed over the whole study, so that a shard's rows are the study's rows).
     study_wide: HashSet<String>,
-    /// Each peak column's values, then the window's start and end.
+    /// Each peak column's values, then those of the fixed columns the cases fill.
     peaks: Vec<Numbers>,
     /// Every row's numbers, where they were spilled (`None` for a case not, or not yet, run).
     spill: RowSpill,
@@ -290,7 +294,7 @@ impl TableRows {
         Self {
             rows: RowIndex::of(cases),
             study_wide: crate::study::shared_warnings(&study.cases),
-            peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + 2],
+            peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + N_CASE_FIXED],
             spill,
             spilled: vec![None; n],
             extra_points: 0,
@@ -324,7 +328,7 @@ impl TableRows {
         let row = CaseRow::of(case, outcome);
         let p = PEAK_COLUMNS.len();
         for (k, column) in self.peaks.iter_mut().enumerate() {
-            let cell = if k < p { Cell::Peak(k) } else { Cell::Window(k - p) };
+            let cell = if k < p { Cell::Peak(k) } else { Cell::Fixed(k - p) };
             column.set(r, row.numbers.get(cell));
         }
         self.extra_points = self.extra_points.max(row.numbers.n_points.saturating_sub(1));
@@ -394,8 +398,8 @@ impl TableRows {
             columns
                 .push((Column::PeakTime(col).name().into_owned(), Made::Spilled(Spilled::Number(Cell::PeakTime(k)))));
         }
-        for fixed in [Fixed::WindowStart, Fixed::WindowEnd] {
-            columns.push((fixed.name().into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
+        for (fixed, _) in case_fixed_columns() {
+            columns.push((fixed.name.into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
         }
         let mut report = vec![];
         let columns = columns
