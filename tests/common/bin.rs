@@ -16,7 +16,7 @@ pub fn command() -> Command {
 }
 
 /// `vtb <args>`, run to its end.
-pub fn vtb<S: AsRef<OsStr>>(args: impl IntoIterator<Item = S>) -> Output {
+pub fn vtb<S: AsRef<OsStr>>(args: &[S]) -> Output {
     command().args(args).output().expect("vtb runs")
 }
 

@@ -177,8 +177,8 @@ fn dense_system(inputs: &StepInputs, dense_a: &DMatrix<f64>, av: &DMatrix<f64>) 
     let (row_p, row_u) = (|j: usize| n + j, |d: usize| n + n_w + d);
     let mut m = DMatrix::zeros(size, size);
     let mut rhs = DVector::zeros(size);
-    m.view_mut((0, 0), (n, n)).copy_from(&dense_a);
-    m.view_mut((row_u(0), row_u(0)), (n_u, n_u)).copy_from(&av);
+    m.view_mut((0, 0), (n, n)).copy_from(dense_a);
+    m.view_mut((row_u(0), row_u(0)), (n_u, n_u)).copy_from(av);
     for i in 0..n {
         rhs[i] = track_rhs[i];
     }
@@ -193,9 +193,9 @@ fn dense_system(inputs: &StepInputs, dense_a: &DMatrix<f64>, av: &DMatrix<f64>) 
         let sigma: Vec<f64> = (0..4).map(|i| (k + cd * a1) * sh.n[i] + cd * v * sh.dn_dx[i]).collect();
         let mu: [f64; 4] =
             std::array::from_fn(|i| mw * (a0 * sh.n[i] + (2.0 * v * a1 + acc) * sh.dn_dx[i] + v * v * sh.d2n_dx2[i]));
-        let s0 = k * w.profile.value - cd * at(&track_hv, &sh.n) + cd * v * w.profile.slope;
-        let m0 = mw * (-at(&track_ha, &sh.n) - 2.0 * v * at(&track_hv, &sh.dn_dx) + w.imposed_acc_ms2);
-        let upper_hist = c.upper.map_or(0.0, |t| cd * t.dot_slice(&vehicle_hv));
+        let s0 = k * w.profile.value - cd * at(track_hv, &sh.n) + cd * v * w.profile.slope;
+        let m0 = mw * (-at(track_ha, &sh.n) - 2.0 * v * at(track_hv, &sh.dn_dx) + w.imposed_acc_ms2);
+        let upper_hist = c.upper.map_or(0.0, |t| cd * t.dot_slice(vehicle_hv));
         m[(row_p(j), row_p(j))] = 1.0;
         rhs[row_p(j)] = c.static_load_n - s0 - m0 - upper_hist;
         for i in 0..4 {
