@@ -1,4 +1,5 @@
 use clap::Parser;
+use std::io::Write;
 use std::process::ExitCode;
 use vtb::app::EXIT_USAGE;
 
@@ -32,7 +33,10 @@ fn main() -> ExitCode {
             // every error is the input's or the system's: usage, invalid input, I/O (2).
             eprintln!("error: {e:#}");
             if json {
-                println!("{}", vtb::report::verdict::error_json(&format!("{e:#}"), EXIT_USAGE));
+                // A stdout that cannot take it has been said on stderr already.
+                let mut out = std::io::stdout().lock();
+                let _ = writeln!(out, "{}", vtb::report::verdict::error_json(&format!("{e:#}"), EXIT_USAGE));
+                let _ = out.flush();
             }
             ExitCode::from(EXIT_USAGE)
         }

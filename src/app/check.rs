@@ -10,6 +10,8 @@ use std::process::ExitCode;
 
 pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &VerdictArgs) -> Result<ExitCode> {
     let study = load(study_path, true)?;
+    let protected = [(study_path.to_path_buf(), "the study file"), (table_path.to_path_buf(), "the table checked")];
+    let junit = super::junit_target(args, &protected)?;
     let table = read_parquet(table_path)?;
     let mut violations = check_bounds(&table, study.bounds());
     let stats = crate::report::table::stats::statistics_table(&table, &study.columns);
@@ -55,5 +57,5 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
         deny_warnings: args.deny_warnings,
     });
     verdict.outputs.insert("table".into(), table_path.display().to_string());
-    report_verdict(verdict, args, 0.0)
+    report_verdict(verdict, args, junit.as_ref(), 0.0)
 }

@@ -117,6 +117,11 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
     // A part that is missing or unfinished is named, and its cases are found missing below.
     let (parts, unusable) = read_parts(dirs)?;
     let study = common_study(&parts)?;
+    let mut protected = super::folder_files(&StudyFolder::new(out));
+    for p in &parts {
+        protected.extend(super::folder_files(&p.folder).into_iter().map(|(f, _)| (f, "a file of a part")));
+    }
+    let junit = super::junit_target(args, &protected)?;
     let study_file = parts[0].manifest.study_file.clone();
     if !args.quiet {
         for w in study_warnings(&study) {
@@ -124,7 +129,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         }
     }
     let found = locate_cases(&parts, &study)?;
-    if let Some(code) = refuse_gaps(&parts, &study, &found.parts_of, &unusable, args)? {
+    if let Some(code) = refuse_gaps(&parts, &study, &found.parts_of, &unusable, args, junit.as_ref())? {
         return Ok(code);
     }
     if let Some((i, k)) = found.of_another_model {
@@ -155,7 +160,7 @@ pub(super) fn merge_command(dirs: &[PathBuf], out: &Path, args: &crate::cli::Ver
         eprintln!("merging {} parts, {} cases of {study_file} -> {}", parts.len(), study.cases.len(), out.display());
     }
     let verdict = write_results(&folder, &study, &study.cases, rows, &facts, args, lock_warning.into_iter().collect())?;
-    report_verdict(verdict, args, facts.wall_s)
+    report_verdict(verdict, args, junit.as_ref(), facts.wall_s)
 }
 
 /// Where each case of the study was found among the parts.
@@ -198,6 +203,7 @@ fn refuse_gaps(
     parts_of: &[Vec<usize>],
     unusable: &[String],
     args: &crate::cli::VerdictArgs,
+    junit: Option<&crate::report::target::Target>,
 ) -> Result<Option<ExitCode>> {
     let missing: Vec<usize> = (0..parts_of.len()).filter(|&i| parts_of[i].is_empty()).collect();
     let doubled: Vec<usize> = (0..parts_of.len()).filter(|&i| parts_of[i].len() > 1).collect();
@@ -217,10 +223,11 @@ fn refuse_gaps(
     eprintln!("error: {message}");
     let code = if doubled.is_empty() { EXIT_FAILED } else { EXIT_USAGE };
     if args.json {
-        println!("{}", crate::report::verdict::error_json(&message, code));
+        super::print_json(&crate::report::verdict::error_json(&message, code))?;
     }
-    if let Some(file) = &args.junit {
-        crate::report::atomic::write_text(file, &crate::report::verdict::error_junit(&study.name, &message))?;
+    if let Some(target) = junit {
+        let report = crate::report::verdict::error_junit(&study.name, &message);
+        target.write(|w| Ok(std::io::Write::write_all(w, report.as_bytes())?))?;
     }
     Ok(Some(ExitCode::from(code)))
 }

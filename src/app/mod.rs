@@ -17,6 +17,7 @@ use crate::cli::Command;
 use crate::cli::VerdictArgs;
 use crate::report::StudyFolder;
 use crate::report::table::rows::TableRows;
+use crate::report::target::{Protected, Target};
 use crate::report::verdict::warnings::{WarningNote, case_warnings};
 use crate::report::verdict::{Verdict, VerdictInputs};
 use crate::report::write::{self, TableFacts};
@@ -121,13 +122,14 @@ fn write_results(
 
 /// Prints the verdict (each bound's line and the verdict line on stderr; with `--json`
 /// the document on stdout), writes the `--junit` report; the exit code.
-fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, time_s: f64) -> Result<ExitCode> {
+fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, junit: Option<&Target>, time_s: f64) -> Result<ExitCode> {
     let verdict = &mut verdict;
-    if let Some(file) = &args.junit {
+    if let Some(target) = junit {
         // Written as it is made: with a failure per case it is hundreds of MB.
-        crate::report::atomic::write_atomically(file, |w| Ok(verdict.write_junit(time_s, w)?))
-            .with_context(|| format!("cannot write the JUnit report {}", file.display()))?;
-        verdict.outputs.insert("junit".into(), file.display().to_string());
+        target
+            .write(|w| Ok(verdict.write_junit(time_s, w)?))
+            .with_context(|| format!("cannot write the JUnit report {}", target.path().display()))?;
+        verdict.outputs.insert("junit".into(), target.path().display().to_string());
     }
     const SHOWN_FAILED: usize = 20;
     for f in verdict.failed_cases.iter().take(if args.quiet { 1 } else { SHOWN_FAILED }) {
@@ -145,9 +147,42 @@ fn report_verdict(mut verdict: Verdict, args: &VerdictArgs, time_s: f64) -> Resu
     eprintln!("{}", verdict.verdict_line());
     if args.json {
         let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        verdict.write_json(&mut out).and_then(|()| writeln!(out)).and_then(|()| out.flush())?;
+        verdict
+            .write_json(&mut out)
+            .and_then(|()| writeln!(out))
+            .and_then(|()| out.flush())
+            .context("cannot write the JSON document to stdout")?;
     }
     Ok(ExitCode::from(verdict.exit_code))
+}
+
+/// The `--junit` target of a command, checked before anything runs or is made: never one
+/// of `protected`, the files the command reads or writes itself.
+fn junit_target(args: &VerdictArgs, protected: &[Protected]) -> Result<Option<Target>> {
+    let Some(path) = &args.junit else { return Ok(None) };
+    Target::check(path, "--junit", protected).map(Some).map_err(|m| anyhow::anyhow!(m))
+}
+
+/// The files of output folder `folder` that a run or a merge writes: what no path named
+/// outside it may be.
+fn folder_files(folder: &StudyFolder) -> Vec<Protected<'static>> {
+    let mut files: Vec<Protected> = crate::report::folder::FINISHED_FILES
+        .iter()
+        .map(|f| (folder.root().join(f), "a file of the output folder"))
+        .collect();
+    files.push((folder.outcomes(), "a file of the output folder"));
+    for ext in ["parquet", "csv"] {
+        let stats = folder.root().join(format!("{}.{ext}", crate::report::table::stats::STATS_STEM));
+        files.push((stats, "a file of the output folder"));
+    }
+    files
+}
+
+/// One JSON document on stdout: a stdout that cannot take it (a full device) is an
+/// error, not a panic.
+fn print_json(document: &str) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{document}").and_then(|()| out.flush()).context("cannot write the JSON document to stdout")
 }
 
 /// Creates the output folder `dir` (and its parents) if missing; a file in its place is

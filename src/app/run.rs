@@ -78,6 +78,9 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     }
     let default_folder = StudyFolder::default_for(&study.name, shard);
     let folder = args.out.map_or_else(|| default_folder.clone(), StudyFolder::new);
+    let mut protected = super::folder_files(&folder);
+    protected.push((path.to_path_buf(), "the study file"));
+    let junit = super::junit_target(&args.verdict, &protected)?;
     let (_lock, lock_warning) = open_folder(&folder)?;
     let stop = stop_on_signals()?;
     let journal = journal::Journal::create(&folder)
@@ -113,7 +116,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
         let finished = resumed_cases + report.finished;
         let message = print_interrupted(path, given_out, shard, finished, cases.len(), &folder);
         if args.verdict.json {
-            println!("{}", crate::report::verdict::interrupted_json(&message, EXIT_INTERRUPTED));
+            super::print_json(&crate::report::verdict::interrupted_json(&message, EXIT_INTERRUPTED))?;
         }
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
@@ -142,7 +145,7 @@ pub(super) fn run_command(path: &Path, args: RunArgs) -> Result<ExitCode> {
     if let Some(note) = clear_journal(&folder, args.verdict.quiet) {
         verdict.add_warning(&note);
     }
-    super::report_verdict(verdict, &args.verdict, wall_s)
+    super::report_verdict(verdict, &args.verdict, junit.as_ref(), wall_s)
 }
 
 /// `--dry-run`: the cases listed, nothing run (and so no verdict to give).
@@ -196,6 +199,9 @@ fn cases_of<'a>(path: &Path, study: &'a Study, shard: Option<(usize, usize)>) ->
 /// files of a run killed while writing: those are removed first.
 fn open_folder(folder: &StudyFolder) -> Result<(std::fs::File, Option<WarningNote>)> {
     create_out_dir(folder.root())?;
+    if !crate::report::target::writable(folder.root()) {
+        bail!("--out {}: the folder does not take new files, so no case is run", folder.root().display());
+    }
     let locked = lock_folder(folder.root())?;
     for name in FINISHED_FILES {
         let file = folder.root().join(name);

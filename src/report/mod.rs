@@ -9,8 +9,9 @@
 //! - `chart`: what is charted, and the drawing (through plotters in `chart::render`
 //!   alone).
 //!
-//! Beside them: the folder's layout, files written whole or not at all, the record of a
-//! case, and the writing of a finished table with all of the above.
+//! Beside them: the folder's layout, files written whole or not at all, the paths the
+//! user names outside the folder (`target`), the record of a case, and the writing of a
+//! finished table with all of the above.
 
 pub mod atomic;
 #[cfg(feature = "plots")]
@@ -19,6 +20,7 @@ pub mod document;
 pub mod folder;
 pub mod record;
 pub mod table;
+pub mod target;
 pub mod verdict;
 #[cfg(feature = "tables")]
 pub mod write;

@@ -1,0 +1,103 @@
+//! Paths vtb writes outside its output folder (`--junit`) and the JSON stream on
+//! stdout: checked before any case runs, never replacing what they must not (the study
+//! file, the run's own files, a FIFO, a device), and a stdout that cannot take the
+//! verdict is an error on stderr with exit 2, not a panic.
+
+mod common;
+use common::bin::{code, command, vtb};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("vtb-paths-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The paper's four cases, a copy of the shipped study in `dir`.
+fn study_in(dir: &Path) -> PathBuf {
+    let study = dir.join("s.toml");
+    std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/paper-table1.toml"), &study).unwrap();
+    study
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn junit_never_replaces_the_study_or_the_runs_own_files() {
+    let dir = scratch("protected");
+    let study = study_in(&dir);
+    let text = std::fs::read(&study).unwrap();
+    let out = dir.join("out");
+    let s = study.to_str().unwrap();
+    let o = vtb(&["run", s, "--out", out.to_str().unwrap(), "--junit", s, "--quiet"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("is the study file"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&study).unwrap(), text, "the study file is untouched");
+    assert!(!out.exists(), "refused before anything ran or was made");
+    let csv = out.join("peaks.csv");
+    let o = vtb(&["run", s, "--out", out.to_str().unwrap(), "--junit", csv.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("which this command uses itself"), "{}", stderr(&o));
+    // `vtb check` protects its table and its study the same way.
+    let o = vtb(&["run", s, "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let table = out.join("peaks.parquet");
+    let bytes = std::fs::read(&table).unwrap();
+    let o = vtb(&["check", table.to_str().unwrap(), "--bounds", s, "--junit", table.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert_eq!(std::fs::read(&table).unwrap(), bytes, "the table is untouched");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_junit_path_that_cannot_be_written_is_refused_before_any_case_runs() {
+    let dir = scratch("missing");
+    let study = study_in(&dir);
+    let out = dir.join("out");
+    let junit = dir.join("no-such-folder/junit.xml");
+    let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("does not exist"), "{}", stderr(&o));
+    assert!(!out.exists() && !junit.parent().unwrap().exists(), "nothing ran, no folder made");
+    let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--junit", dir.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "a folder is refused: {}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn junit_into_a_fifo_or_stdout_is_a_stream() {
+    let dir = scratch("fifo");
+    let study = study_in(&dir);
+    let fifo = dir.join("junit.fifo");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = dir.join("out");
+    let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--junit", fifo.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let xml = reader.join().unwrap();
+    assert!(xml.contains("<testsuites") && xml.contains("</testsuites>"), "{xml}");
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO is still a FIFO");
+    let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--junit", "/dev/stdout", "--quiet"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("<testsuites"), "the report went to stdout");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_stdout_that_cannot_take_the_json_is_an_error() {
+    let dir = scratch("stdout");
+    let study = study_in(&dir);
+    let out = dir.join("out");
+    let args = ["run", study.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json", "--quiet"];
+    let full = command().args(args).stdout(std::fs::File::create("/dev/full").unwrap()).output().unwrap();
+    assert_eq!(code(&full), 2, "a full device: {}", stderr(&full));
+    assert!(stderr(&full).contains("cannot write the JSON"), "{}", stderr(&full));
+    let _ = std::fs::remove_dir_all(&dir);
+}
