@@ -101,3 +101,40 @@ fn a_stdout_that_cannot_take_the_json_is_an_error() {
     assert!(stderr(&full).contains("cannot write the JSON"), "{}", stderr(&full));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn profile_and_plot_outputs_make_no_folder_and_replace_no_fifo() {
+    let dir = scratch("profile");
+    let study = study_in(&dir);
+    let s = study.to_str().unwrap();
+    let far = dir.join("not-made/p.csv");
+    let o = vtb(&["profile", s, "--case", "0", "--out", far.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("does not exist") && !far.parent().unwrap().exists(), "{}", stderr(&o));
+    let fifo = dir.join("p.csv");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let o = vtb(&["profile", s, "--case", "0", "--out", fifo.to_str().unwrap()]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO is still a FIFO");
+    let o = vtb(&["profile", s, "--case", "0", "--out", dir.join("p2.csv").to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "a file in a folder that exists: {}", stderr(&o));
+    let sweep = dir.join("sweep.toml");
+    let text = "[base]\npreset = \"paper\"\n\n[[axis]]\nname = \"speed_ms\"\nvalues = [20, 30, 40]\n";
+    std::fs::write(&sweep, text).unwrap();
+    let out = dir.join("out");
+    let o = vtb(&["run", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let table = out.join("peaks.parquet");
+    let far = dir.join("not-made/chart");
+    let plot = |to: &Path| {
+        vtb(&["plot", table.to_str().unwrap(), "--x", "speed_ms", "--y", "rail_acc_ms2", "--out", to.to_str().unwrap()])
+    };
+    let o = plot(&far);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("does not exist") && !far.parent().unwrap().exists(), "{}", stderr(&o));
+    let o = plot(&dir.join("chart"));
+    assert_eq!(code(&o), 0, "a chart in a folder that exists: {}", stderr(&o));
+    assert!(dir.join("chart.png").is_file() && dir.join("chart.svg").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

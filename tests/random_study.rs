@@ -106,6 +106,8 @@ fn samples_statistics_and_a_bound_on_a_statistic() {
 fn profile_writes_the_case_s_profile() {
     let dir = common::scratch("random", "profile");
     std::fs::write(dir.join("s.toml"), STUDY).unwrap();
+    // `--out` names a file in a folder that exists: vtb makes none for it.
+    std::fs::create_dir_all(dir.join("p")).unwrap();
     let out = dir.join("p/case3.csv");
     let o = common::bin::command()
         .args(["profile", dir.join("s.toml").to_str().unwrap(), "--case", "3", "--out"])

@@ -96,12 +96,21 @@ pub(super) fn plot_command(table_path: &Path, args: PlotArgs) -> Result<ExitCode
         // A file name stays short however many parameters group the lines.
         stem = format!("{y}_vs_{x}_by_{}_parameters", by.len());
     }
+    let named = out.is_some();
     let base = out.unwrap_or_else(|| folder.plots_dir().join("custom").join(stem));
     let targets = [crate::report::atomic::with_suffix(&base, "png"), crate::report::atomic::with_suffix(&base, "svg")];
     if !force && let Some(t) = targets.iter().find(|t| t.exists()) {
         bail!("{} exists: give --force to replace it, or --out for another name", t.display());
     }
-    if let Some(parent) = base.parent().filter(|p| !p.as_os_str().is_empty()) {
+    if named {
+        // A path the user names: in a folder that exists (vtb makes none for --out), never
+        // the table drawn, never a FIFO or a device.
+        for t in &targets {
+            crate::report::target::Target::check_file(t, "--out", &[(table_path.to_path_buf(), "the table drawn")])
+                .map_err(anyhow::Error::msg)?;
+        }
+    } else if let Some(parent) = base.parent().filter(|p| !p.as_os_str().is_empty()) {
+        // The run's own folder for custom charts, inside its output folder.
         std::fs::create_dir_all(parent).with_context(|| format!("cannot create {}", parent.display()))?;
     }
     let [png, svg] = write_chart(&base, &chart)?;

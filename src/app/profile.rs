@@ -2,10 +2,12 @@
 
 use super::{EXIT_OK, load};
 use crate::model::random_track::RandomProfile;
+use crate::report::atomic::with_suffix;
 use crate::report::chart::render::{Chart, PeakMark, Series, write_chart};
 use crate::report::table::parquet;
+use crate::report::target::Target;
 use crate::solve::track_profile::TrackProfile;
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -33,14 +35,21 @@ pub(super) fn profile_command(path: &Path, which: &str, out: &Path) -> Result<Ex
     let x: Vec<f64> = (0..n).map(|i| i as f64 * dx).collect();
     let r: Vec<f64> = x.iter().map(|&x| profile.at(x).value).collect();
     let base = out.with_extension("");
-    if let Some(dir) = base.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let psd_base = base.with_file_name(format!("{}_psd", file_stem(&base)));
+    // Every file checked before any is written: in a folder that exists (vtb makes none
+    // for --out), never the study file, never a FIFO or a device.
+    let mut files = vec![with_suffix(&base, "csv"), with_suffix(&base, "parquet")];
+    if case.irregularities.random.is_some() {
+        files.extend([with_suffix(&psd_base, "png"), with_suffix(&psd_base, "svg")]);
+    }
+    for f in &files {
+        Target::check_file(f, "--out", &[(path.to_path_buf(), "the study file")]).map_err(anyhow::Error::msg)?;
     }
     parquet::write_histories(&base, &[("x_m".into(), &x), ("irregularity_m".into(), &r)])?;
     eprintln!("case {}: {n} points, dx = {dx} m -> {}.csv, .parquet", c.name(), base.display());
     if let Some(random) = &case.irregularities.random {
         let chart = psd_chart(random, &c.name());
-        let [png, svg] = write_chart(&base.with_file_name(format!("{}_psd", file_stem(&base))), &chart)?;
+        let [png, svg] = write_chart(&psd_base, &chart)?;
         eprintln!("chart {} and {}", png.display(), svg.display());
     }
     Ok(ExitCode::from(EXIT_OK))

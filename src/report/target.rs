@@ -63,6 +63,19 @@ impl Target {
         Ok(Target::File(path.to_path_buf()))
     }
 
+    /// `path` as a file vtb writes whole (a table, a chart), checked as [`Target::check`]
+    /// checks; a FIFO or a device is refused too, since a whole-file write would put a
+    /// regular file in its place.
+    pub fn check_file(path: &Path, flag: &str, protected: &[Protected]) -> Result<PathBuf, String> {
+        match Self::check(path, flag, protected)? {
+            Target::File(p) => Ok(p),
+            Target::Stream(p) => Err(format!(
+                "{flag} {}: a FIFO or a device, which vtb would replace by the file it writes whole; name a file",
+                p.display()
+            )),
+        }
+    }
+
     pub fn path(&self) -> &Path {
         match self {
             Target::File(p) | Target::Stream(p) => p,
