@@ -421,12 +421,30 @@ fn the_readme_shows_the_shipped_paper_summary() {
 
 #[test]
 fn a_bound_on_a_statistic_without_samples_fails() {
-    // No `sample` axis: there is no p95 to check, and that is not a pass.
+    // No `sample` axis: there is no p95 to check, and that is not a pass. The study is
+    // refused before any case runs (exit 2); a table without samples checked against a
+    // study whose bound needs them fails that bound (exit 3).
     let dir = common::scratch("ci", "statistic");
     let s = dir.join("stat.toml");
-    let rest = "[[axis]]\nname = \"speed_ms\"\nvalues = [20, 30]\n[[bound]]\ncolumn = \"car_body_acc_ms2\"\nstatistic = \"p95\"\nmax = 100.0\n";
-    std::fs::write(&s, common::small_study("stat", rest)).unwrap();
-    let o = vtb(&["run", s.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap(), "--json"]);
+    let axis = "[[axis]]\nname = \"speed_ms\"\nvalues = [20, 30]\n";
+    let bound = "[[bound]]\ncolumn = \"car_body_acc_ms2\"\nstatistic = \"p95\"\nmax = 100.0\n";
+    std::fs::write(&s, common::small_study("stat", &format!("{axis}{bound}"))).unwrap();
+    let out = dir.join("out");
+    let o = vtb(&["run", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--json"]);
+    assert_eq!(code(&o), 2, "{}", err(&o));
+    assert!(err(&o).contains("needs random-track samples") && !out.exists(), "{}", err(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!((doc["outcome"].as_str(), doc["exit_code"].as_u64()), (Some("error"), Some(2)));
+    // The same bound in a study with samples, on a table without them.
+    let plain = dir.join("plain.toml");
+    std::fs::write(&plain, common::small_study("stat", axis)).unwrap();
+    assert_eq!(code(&vtb(&["run", plain.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])), 0);
+    let sampled = dir.join("sampled.toml");
+    let random = "[random]\nspectrum = \"german_low\"\nseed = 1\nsamples = 3\n";
+    let rest = format!("{random}[[axis]]\nname = \"irregularity\"\nvalues = [\"random\"]\n{bound}");
+    std::fs::write(&sampled, common::small_study("stat", &rest)).unwrap();
+    let table = out.join("peaks.parquet");
+    let o = vtb(&["check", table.to_str().unwrap(), "--bounds", sampled.to_str().unwrap(), "--json"]);
     assert_eq!(code(&o), 3, "{}", err(&o));
     assert!(err(&o).contains("no random-track samples"), "{}", err(&o));
     let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();

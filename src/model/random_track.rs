@@ -97,11 +97,17 @@ pub enum Spectrum {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NamedSpectrum {
+    #[serde(rename = "fra_class_1", alias = "fra_class1")]
     FraClass1,
+    #[serde(rename = "fra_class_2", alias = "fra_class2")]
     FraClass2,
+    #[serde(rename = "fra_class_3", alias = "fra_class3")]
     FraClass3,
+    #[serde(rename = "fra_class_4", alias = "fra_class4")]
     FraClass4,
+    #[serde(rename = "fra_class_5", alias = "fra_class5")]
     FraClass5,
+    #[serde(rename = "fra_class_6", alias = "fra_class6")]
     FraClass6,
     GermanLow,
     GermanHigh,
@@ -291,6 +297,15 @@ mod tests {
     /// fractions of S), Ω₁ = 2π/120, Ω₂ = 2π: k A_v = 0.25 x 3.39e-6 m²·rad/m, bracket
     /// 18.940 - 1.3769/0.8245 = 17.27 m/rad, so σ² = 1.464e-5 m² and σ = 3.83 mm:
     /// millimetres, not metres or microns. A sample's variance Σ A²/2 agrees within 1 %.
+    #[test]
+    fn fra_classes_are_named_as_the_readme_names_them() {
+        for (class, k) in [NamedSpectrum::FraClass1, NamedSpectrum::FraClass6].into_iter().zip([1, 6]) {
+            let readme: NamedSpectrum = serde_json::from_str(&format!("\"fra_class_{k}\"")).unwrap();
+            let older: NamedSpectrum = serde_json::from_str(&format!("\"fra_class{k}\"")).unwrap();
+            assert_eq!((readme, older), (class, class));
+        }
+    }
+
     #[test]
     fn fra_class_6_is_millimetres() {
         let (o1, o2, oc) = (2.0 * PI / 120.0, 2.0 * PI, 0.8245f64);

@@ -59,20 +59,27 @@ pub struct Statistic {
     pub words: &'static str,
     /// Its value of a sample; `None` where the sample cannot give it.
     pub value: fn(&Sample) -> Option<f64>,
+    /// The fewest samples that give it a value, and why: a bound on it in a study with
+    /// fewer could never be checked.
+    pub min_samples: (usize, &'static str),
 }
+
+/// A statistic that one sample gives.
+const ANY: (usize, &str) = (1, "");
 
 /// Every statistic, in the statistics table's order.
 pub const STATISTICS: &[Statistic] = &[
-    Statistic { name: "mean", words: "Mean", value: |s| Some(s.mean) },
-    Statistic { name: "std", words: "Standard deviation", value: |s| Some(s.std()) },
-    Statistic { name: "min", words: "Smallest value", value: |s| s.sorted.first().copied() },
-    Statistic { name: "max", words: "Largest value", value: |s| s.sorted.last().copied() },
-    Statistic { name: "p50", words: "Median", value: |s| Some(s.quantile(0.5)) },
-    Statistic { name: "p95", words: "95th percentile", value: |s| Some(s.quantile(0.95)) },
+    Statistic { name: "mean", words: "Mean", value: |s| Some(s.mean), min_samples: ANY },
+    Statistic { name: "std", words: "Standard deviation", value: |s| Some(s.std()), min_samples: ANY },
+    Statistic { name: "min", words: "Smallest value", value: |s| s.sorted.first().copied(), min_samples: ANY },
+    Statistic { name: "max", words: "Largest value", value: |s| s.sorted.last().copied(), min_samples: ANY },
+    Statistic { name: "p50", words: "Median", value: |s| Some(s.quantile(0.5)), min_samples: ANY },
+    Statistic { name: "p95", words: "95th percentile", value: |s| Some(s.quantile(0.95)), min_samples: ANY },
     Statistic {
         name: "p95_upper95",
         words: "One-sided 95 % upper confidence bound of the 95th percentile",
         value: |s| upper_bound_rank(s.len(), 0.95, 0.95).map(|r| s.sorted[r - 1]),
+        min_samples: (59, "1 - 0.95^n >= 0.95 first holds at n = 59 (Wilks)"),
     },
 ];
 
@@ -157,6 +164,19 @@ mod tests {
         assert_eq!(upper_bound_rank(92, 0.95, 0.95), Some(92));
         let x: Vec<f64> = (1..=59).map(f64::from).collect();
         assert_eq!(value("p95_upper95", &Sample::of(&x).unwrap()), Some(59.0));
+    }
+
+    /// Each statistic's fewest samples are the fewest that give it a value.
+    #[test]
+    fn the_fewest_samples_give_a_value() {
+        for st in STATISTICS {
+            let n = st.min_samples.0;
+            let x: Vec<f64> = (1..=n).map(|k| k as f64).collect();
+            assert!((st.value)(&Sample::of(&x).unwrap()).is_some(), "{} of {n}", st.name);
+            if n > 1 {
+                assert_eq!((st.value)(&Sample::of(&x[1..]).unwrap()), None, "{} of {}", st.name, n - 1);
+            }
+        }
     }
 
     /// Every name the code asks for exists, and each name is one statistic's.

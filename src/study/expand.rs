@@ -52,7 +52,7 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     let design = Box::new(Grid::new(entries, axes, &columns));
     let cases_of = Arc::new(DesignedCases::new(base?, design, !study_sets_integrator(&file)));
     let cases = build_cases(&cases_of, &file, report);
-    super::check_bounds_can_be_met(&file, &cases, report);
+    super::check_bounds_can_be_met(&file, &columns, &cases, report);
     Some(Study { path: path.into(), text: text.to_string(), name, file, columns, cases })
 }
 

@@ -170,7 +170,55 @@ fn plain_serde(message: &str) -> String {
 /// A bound on a column that some case cannot give a value (a bridge column without
 /// spans, a car-body column of moving forces) would fail that case after the whole run:
 /// refused before anything runs.
-fn check_bounds_can_be_met(file: &StudyFile, cases: &[StudyCase], report: &mut Report) {
+/// A bound on a statistic needs random-track samples, and as many as the statistic needs
+/// for a value: one that could never be checked is refused before any case runs.
+fn check_statistic_bounds(file: &StudyFile, columns: &[String], cases: &[StudyCase], report: &mut Report) {
+    use crate::response::statistics::Statistic;
+    let bounds: Vec<(usize, &'static Statistic)> = file
+        .bounds
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| Some((i, Statistic::parse(b.statistic.as_deref()?)?)))
+        .collect();
+    if bounds.is_empty() {
+        return;
+    }
+    // The samples of a row of the statistics table: the sample column's distinct values.
+    let samples = columns.iter().position(|c| c == "sample").map(|k| {
+        let mut values: Vec<String> = cases.iter().filter_map(|c| c.value(k)).map(|v| v.to_string()).collect();
+        values.sort();
+        values.dedup();
+        values.len()
+    });
+    for (i, st) in bounds {
+        let at = [Step::Key("bound"), Step::Index(i), Step::Key("statistic")];
+        let (fewest, why) = st.min_samples;
+        match samples {
+            None => report.value(
+                &at,
+                "statistic",
+                format!(
+                    "a bound on the statistic `{}` needs random-track samples (`[random] samples = N` or a `sample` \
+                     axis), and this study has none: it could never be checked",
+                    st.name
+                ),
+            ),
+            Some(n) if n < fewest => report.value(
+                &at,
+                "statistic",
+                format!(
+                    "`{}` needs at least {fewest} samples per row ({why}), and this study has {n}: a bound on it could \
+                     never be checked; give `[random] samples = {fewest}` or more",
+                    st.name
+                ),
+            ),
+            _ => {}
+        }
+    }
+}
+
+fn check_bounds_can_be_met(file: &StudyFile, columns: &[String], cases: &[StudyCase], report: &mut Report) {
+    check_statistic_bounds(file, columns, cases, report);
     for (i, b) in file.bounds.iter().enumerate() {
         let Some(col) = crate::response::columns::peak_column(&b.column) else { continue };
         let mut why = None;
