@@ -138,3 +138,21 @@ fn profile_and_plot_outputs_make_no_folder_and_replace_no_fifo() {
     assert!(dir.join("chart.png").is_file() && dir.join("chart.svg").is_file());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn control_characters_of_a_study_never_reach_the_terminal_or_the_summary() {
+    let dir = scratch("control");
+    let study = dir.join("s.toml");
+    let text = "name = \"ctl\"\ndescription = \"red \\u001B[31m here\"\n[base]\npreset = \"paper\"\n\n\
+                [[bound]]\ncolumn = \"rail_acc_ms2\"\nmax = 1000.0\nclause = \"EN \\u001B]0;title\\u0007\"\n";
+    std::fs::write(&study, text).unwrap();
+    let out = dir.join("out");
+    let o = vtb(&["run", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    for (what, words) in [("stderr", stderr(&o)), ("summary.md", summary.clone())] {
+        assert!(!words.contains('\u{1b}') && !words.contains('\u{7}'), "{what} holds a control character: {words:?}");
+    }
+    assert!(summary.contains("red \\u{1b}[31m here") && summary.contains("EN \\u{1b}]0;title\\u{7}"), "{summary}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -18,6 +18,7 @@ pub mod atomic;
 pub mod chart;
 pub mod document;
 pub mod folder;
+pub mod plain;
 pub mod record;
 pub mod table;
 pub mod target;

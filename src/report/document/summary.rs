@@ -185,7 +185,7 @@ fn header(head: &SummaryHeader, table: &PeakTable) -> String {
     let n = table.n_rows();
     let _ = writeln!(s, "# {}\n", head.name);
     if let Some(d) = head.description {
-        let _ = writeln!(s, "{d}\n");
+        let _ = writeln!(s, "{}\n", crate::report::plain::paragraph(d));
     }
     if let Some((i, k)) = head.shard {
         let _ = writeln!(
@@ -286,7 +286,7 @@ fn bounds_section(bounds: &[Bound], violations: &[Violation], labels: &CaseLabel
             s,
             "| {} | {range} | {} | {} | {worst} |",
             b.column,
-            b.clause.as_deref().unwrap_or(""),
+            crate::report::plain::one_line(b.clause.as_deref().unwrap_or("")),
             if mine.is_empty() { "none".to_string() } else { mine.len().to_string() }
         );
     }

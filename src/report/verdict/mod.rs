@@ -107,7 +107,8 @@ impl BoundResult {
 
     /// One console line: the bound, its count, its worst case and value.
     pub fn line(&self) -> String {
-        let clause = self.clause.as_deref().map_or(String::new(), |c| format!(" ({c})"));
+        let clause =
+            self.clause.as_deref().map_or(String::new(), |c| format!(" ({})", crate::report::plain::one_line(c)));
         let worst = match (&self.worst_case, self.worst_value) {
             (Some(c), Some(v)) => format!("{c} = {}", crate::report::table::number::significant(v, 4)),
             (Some(c), None) => format!("{c}: {}", self.worst_missing.as_deref().unwrap_or("no value")),
