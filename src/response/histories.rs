@@ -1,6 +1,6 @@
 //! Full time histories of a case's signals, kept when asked (`vtb simulate`).
 
-use super::peaks::Sample;
+use super::recorder::Sample;
 use serde::{Deserialize, Serialize};
 
 /// Full time histories of one case, kept only when asked.

@@ -8,9 +8,11 @@ pub mod histories;
 pub mod json_float;
 pub mod outcome;
 pub mod peaks;
+pub mod recorder;
 pub mod schema;
 pub mod statistics;
 
 pub use histories::Histories;
 pub use outcome::CaseOutcome;
-pub use peaks::{CasePeaks, ContactLoss, Extremes, PeakRecorder, RIGID_CONTACT_LOSS, RecorderPlan};
+pub use peaks::{CasePeaks, ContactLoss, Extremes, RIGID_CONTACT_LOSS};
+pub use recorder::{PeakRecorder, RecorderPlan};

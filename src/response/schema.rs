@@ -32,12 +32,12 @@ pub enum Column {
     /// the peak columns).
     Point {
         point: usize,
-        signal: &'static PointSignal,
+        signal: &'static Signal,
     },
     /// A signal of vehicle `vehicle` (from 0) of a train of more than one.
     Vehicle {
         vehicle: usize,
-        signal: &'static VehicleSignal,
+        signal: &'static Signal,
     },
     /// A statistic of a peak column over the random-track samples of a row of the
     /// statistics table.
@@ -186,61 +186,49 @@ impl Status {
     }
 }
 
-/// A signal of an extra bridge observation point: `bridge_p<k>_<suffix>`.
-pub struct PointSignal {
+/// A signal of each of several parts of a case (its extra bridge observation points
+/// `bridge_p<k>_<suffix>`, its vehicles `vehicle<k>_<suffix>`).
+pub struct Signal {
     pub suffix: &'static str,
-    /// What it is, with its unit, to follow "Bridge ".
+    /// What it is, with its unit, to follow "Bridge " or "Vehicle k of the train: ".
     pub words: &'static str,
-    /// Its peak at point `k` of a case, if the case observes that point.
+    /// Its peak for part `k` of a case, if the case has that part.
     pub value: fn(&CasePeaks, usize) -> Option<f64>,
 }
 
 /// The signals of each extra bridge observation point, in the tables' order.
-pub const POINT_SIGNALS: &[PointSignal] = &[
-    PointSignal {
-        suffix: "disp_mm",
-        words: "displacement (mm)",
-        value: |p, k| p.bridge_disp.get(k).map(|e| e.max * 1e3),
-    },
-    PointSignal {
+pub const POINT_SIGNALS: &[Signal] = &[
+    Signal { suffix: "disp_mm", words: "displacement (mm)", value: |p, k| p.bridge_disp.get(k).map(|e| e.max * 1e3) },
+    Signal {
         suffix: "acc_ms2",
         words: "acceleration (m/s²)",
         value: |p, k| p.bridge_acc.get(k).map(|e| e.abs_max().0),
     },
-    PointSignal {
+    Signal {
         suffix: "acc_en_ms2",
         words: "acceleration in the EN 1990 A2 band (m/s²)",
         value: |p, k| p.bridge_acc_en.get(k).map(|e| e.abs_max().0),
     },
 ];
 
-/// A signal of one vehicle of a train: `vehicle<k>_<suffix>`.
-pub struct VehicleSignal {
-    pub suffix: &'static str,
-    /// What it is, with its unit, to follow "Vehicle k of the train: ".
-    pub words: &'static str,
-    /// Its peak for vehicle `k` of a case, if the case has that vehicle.
-    pub value: fn(&CasePeaks, usize) -> Option<f64>,
-}
-
 /// The signals of each vehicle of a train of more than one, in the tables' order.
-pub const VEHICLE_SIGNALS: &[VehicleSignal] = &[
-    VehicleSignal {
+pub const VEHICLE_SIGNALS: &[Signal] = &[
+    Signal {
         suffix: "car_body_disp_mm",
         words: "car body displacement (mm)",
         value: |p, k| p.car_body_disp.get(k).map(|e| e.max * 1e3),
     },
-    VehicleSignal {
+    Signal {
         suffix: "car_body_acc_ms2",
         words: "car body acceleration (m/s²)",
         value: |p, k| p.car_body_acc.get(k).map(|e| e.abs_max().0),
     },
-    VehicleSignal {
+    Signal {
         suffix: "contact_max_kn",
         words: "largest contact force of its wheels (kN)",
         value: |p, k| Some(p.vehicle_contact(k)?.iter().map(|e| e.max).fold(f64::NEG_INFINITY, f64::max) / 1e3),
     },
-    VehicleSignal {
+    Signal {
         suffix: "contact_min_kn",
         words: "smallest contact force of its wheels (kN)",
         value: |p, k| Some(p.vehicle_contact(k)?.iter().map(|e| e.min).fold(f64::INFINITY, f64::min) / 1e3),
@@ -347,7 +335,7 @@ macro_rules! debug_by_name {
         }
     )*};
 }
-debug_by_name!(PeakColumn => name, PointSignal => suffix, VehicleSignal => suffix);
+debug_by_name!(PeakColumn => name, Signal => suffix);
 
 impl PartialEq for Column {
     fn eq(&self, other: &Self) -> bool {

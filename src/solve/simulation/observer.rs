@@ -5,7 +5,7 @@ use super::energy::EnergyBalance;
 use super::state::LoopState;
 use crate::response::{
     CasePeaks, Histories, PeakRecorder, RecorderPlan,
-    peaks::{Sample, WheelSample},
+    recorder::{Sample, WheelSample},
 };
 use crate::solve::SimulationOptions;
 use crate::solve::SolveError;
