@@ -238,6 +238,54 @@ fn hslm_a1_on_a_bare_span_matches_the_modal_series_at_and_off_resonance() {
     }
 }
 
+/// A prestressed-concrete span of length `length_m` and 1st bending frequency `n0_hz`
+/// (E = 36 GPa, `mass` kg/m, I from `n0 = π/(2L²) √(EI/m)`), damped by `zeta`.
+fn span_of_frequency(length_m: f64, n0_hz: f64, mass: f64, zeta: f64) -> Span {
+    let mut span = preset::paper_span();
+    span.length_m = length_m;
+    span.section.youngs_modulus_pa = 3.6e10;
+    span.section.mass_per_length_kg_per_m = mass;
+    let c = n0_hz * 2.0 * length_m.powi(2) / PI;
+    span.section.second_moment_m4 = c * c * mass / 3.6e10;
+    span.damping_ratio = zeta.into();
+    span
+}
+
+/// TEST GOAL: issue 33's bar for HSLM at single speeds: the EN-band deck acceleration is
+/// never more than 3 % below a modal series with the stated damping ratio on every mode
+/// up to the cut-off, on a stiff span (10 m, n0 = 12 Hz, ζ = 1.7 % by EN 1991-2
+/// Table 6.6 for L < 20 m: three modes up to n3 = 108 Hz) and a long one (30 m,
+/// n0 = 3.5 Hz, ζ = 1 %: cut-off n3 = 31.5 Hz), with HSLM-A1 at its resonance or a
+/// sub-resonance (v = n0 D / k, D = 18 m) and at 340 km/h, where the old fit on modes 1
+/// and 2 was 17.5 % low on the long span. Steps: 93 and 63 per period of the cut-off mode.
+#[test]
+fn hslm_en_acceleration_is_never_far_below_the_stated_damping_on_every_mode() {
+    let stiff = span_of_frequency(10.0, 12.0, 10_000.0, 0.017);
+    let long = span_of_frequency(30.0, 3.5, 15_000.0, 0.01);
+    let axles = Hslm::A1.axle_positions_m();
+    for (span, dt, speeds) in
+        [(stiff, 0.0001, [12.0 * 18.0 / 3.0, 94.4, 12.0 * 18.0 / 2.0]), (long, 0.0005, [50.0, 3.5 * 18.0, 94.4])]
+    {
+        let n_modes = rayleigh_ratios_up_to_the_cut_off(&span).len();
+        assert_eq!(n_modes, 3, "{} m: three modes up to the cut-off", span.length_m);
+        for v in speeds {
+            let mut case = bare_deck(span, 400.0);
+            case.train.hslm = Some(Hslm::A1);
+            case.run.speed_m_per_s = v;
+            case.run.time_step_s = dt;
+            case.run.element_length_m = 0.25;
+            case.run.max_advance_per_step = None;
+            let got = run(&case, false).bridge_acc_en_ms2();
+            let (_, a_stated) = modal_series(&span, &vec![span.damping(); n_modes], &axles, 170e3, v);
+            assert!(
+                got >= 0.97 * a_stated,
+                "{} m at {v:.1} m/s: {got} vs {a_stated} with the stated ratio",
+                span.length_m
+            );
+        }
+    }
+}
+
 /// TEST GOAL: the modal EN band is the modal series: on bare simply supported spans under
 /// a row of moving forces, `bridge_acc_en_ms2` equals an independent modal moving-load
 /// series of the modes up to the EN cut-off, with the damping vtb applies to each mode,

@@ -248,6 +248,7 @@ fn merge_reads_the_folders_a_library_caller_writes() {
             &cases,
             vtb::report::table::rows::TableRows::filled_with(&study, &cases, &report.outcomes),
             &facts,
+            None,
         )
         .unwrap();
         assert_eq!(written.table.n_rows(), cases.len());

@@ -104,7 +104,7 @@ fn a_spilled_table_is_written_with_every_case_s_own_numbers() {
         rows.add(&study.cases[r], &outcome(r));
     }
     let facts = TableFacts { study_file: path.display().to_string(), threads: 1, ..Default::default() };
-    let written = write_results(&folder, &study, &study.cases, rows, &facts).unwrap();
+    let written = write_results(&folder, &study, &study.cases, rows, &facts, None).unwrap();
 
     let file = read_parquet(&folder.peaks_parquet()).unwrap();
     assert_eq!(file.n_rows(), n);

@@ -42,6 +42,7 @@ pub(super) fn check_command(table_path: &Path, study_path: &Path, args: &Verdict
     let first_lost = lost.first().map(|&r| table.case_label(r));
     warnings.extend(crate::report::verdict::warnings::contact_loss_warning(lost.len(), first_lost));
     warnings.extend(crate::report::verdict::warnings::energy_balance_warning(&table));
+    warnings.extend(crate::report::verdict::warnings::verdict_flip_warning(&table, study.bounds()));
     if !args.quiet {
         for w in &warnings {
             eprintln!("warning: {}", w.line());

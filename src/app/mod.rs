@@ -67,6 +67,22 @@ fn load(path: &Path, quiet: bool) -> Result<Study> {
     Ok(study)
 }
 
+/// `bridge_acc_en_ms2` of `case` under the other definition of the EN band (modal <->
+/// low-pass), solved again once, for the summary's comparison on a bound's governing case
+/// (`report::document::en_band`); `None` if it cannot be solved.
+fn en_band_the_other_way(case: &StudyCase) -> Option<f64> {
+    use crate::model::observation::EnBand;
+    let mut model = case.model().ok()?.case().clone();
+    model.observation.en_band = match model.observation.en_band {
+        EnBand::Modal => EnBand::Lowpass,
+        EnBand::Lowpass => EnBand::Modal,
+    };
+    model.run.verify = None;
+    let valid = crate::solve::ValidCase::new(model).ok()?;
+    let out = crate::solve::simulate_valid(&valid, &crate::solve::SimulationOptions::default()).ok()?;
+    Some(out.peaks.bridge_acc_en_ms2()).filter(|a| a.is_finite())
+}
+
 /// Each kind of warning of the study's cases, once.
 fn study_warnings(study: &Study) -> Vec<WarningNote> {
     case_warnings(&study.cases, &shared_warnings(&study.cases))
@@ -84,12 +100,15 @@ fn write_results(
     args: &VerdictArgs,
     extra_warnings: Vec<WarningNote>,
 ) -> Result<Verdict> {
-    let mut written = write::write_results(folder, study, cases, rows, facts)?;
+    let mut written = write::write_results(folder, study, cases, rows, facts, Some(&en_band_the_other_way))?;
     let mut warnings = written.warnings.clone();
     warnings.extend(extra_warnings);
     if !args.quiet {
-        // The cases' own warnings were printed when the study was read.
-        for w in warnings.iter().filter(|w| matches!(w.kind.as_str(), "contact_loss" | "journal" | "lock")) {
+        // The cases' own warnings were printed when the study was read; those of the run
+        // (contact loss, energy balance, verdicts that flip, the journal) are new here.
+        let printed: std::collections::HashSet<&str> =
+            cases.iter().flat_map(|c| c.facts.warnings.iter().map(|w| w.kind())).collect();
+        for w in warnings.iter().filter(|w| !printed.contains(w.kind.as_str())) {
             eprintln!("warning: {}", w.line());
         }
     }

@@ -17,6 +17,7 @@ pub mod settings;
 pub mod track;
 pub mod train;
 pub mod vehicle;
+pub mod verify;
 
 pub use case::Case;
 pub use error::{ModelError, ParamPath};

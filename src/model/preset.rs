@@ -88,6 +88,7 @@ pub fn paper_run() -> RunSettings {
         initial_state: InitialState::StaticEquilibrium,
         vehicle_model: VehicleModel::Interaction,
         contact: Default::default(),
+        verify: None,
     }
 }
 

@@ -255,6 +255,10 @@ pub struct RunSettings {
     /// The wheel-rail contact law (default rigid).
     #[serde(default)]
     pub contact: Contact,
+    /// Solve the case a second time, finer, and report how much each peak moved
+    /// ([`super::verify::Verify`]); `None`: solve it once.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verify: Option<super::verify::Verify>,
 }
 
 /// Speeds accepted (m/s): from a crawl to beyond the rail speed record (157 m/s).
@@ -299,6 +303,22 @@ impl RunSettings {
         self.speed_m_per_s.max(self.speed_at(self.duration_s(distance_m)))
     }
 
+    /// The run settings of `verify`'s second solution: the step scaled by `time_step`, the
+    /// elements by `element_length`, and nothing else. `max_advance_per_step` is scaled
+    /// by `time_step / element_length`, so that the step it sets
+    /// (`f h / v`, [`RunSettings::effective_time_step_s`]) scales by `time_step` alone.
+    /// The second solution verifies nothing itself.
+    pub fn refined_by(&self, verify: &super::verify::Verify) -> RunSettings {
+        let (ft, fh) = (verify.time_step_factor(), verify.element_length_factor());
+        RunSettings {
+            time_step_s: self.time_step_s * ft,
+            element_length_m: self.element_length_m * fh,
+            max_advance_per_step: self.max_advance_per_step.map(|a| a * ft / fh),
+            verify: None,
+            ..*self
+        }
+    }
+
     pub(crate) fn validate(&self) -> Result<(), ModelError> {
         require_positive(ParamPath::parse("run.speed_m_per_s"), self.speed_m_per_s)?;
         if !(SPEED_RANGE_M_PER_S.0..=SPEED_RANGE_M_PER_S.1).contains(&self.speed_m_per_s) {
@@ -331,6 +351,32 @@ impl RunSettings {
         if let Some(g) = self.contact.hertz_constant() {
             require_positive(ParamPath::parse("run.contact.hertz_constant_m_per_n_2_3"), g)?;
         }
+        if let Some(v) = &self.verify {
+            v.validate()?;
+        }
         self.integrator.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::verify::Verify;
+
+    #[test]
+    fn the_refined_run_scales_the_effective_step_by_the_time_factor_alone() {
+        let run = RunSettings { max_advance_per_step: Some(0.25), ..crate::model::preset::paper_run() };
+        let distance_m = 100.0;
+        let base = run.effective_time_step_s(distance_m);
+        for (time_step, element_length) in
+            [(Some(0.5), None), (None, Some(0.5)), (Some(0.5), Some(0.5)), (Some(0.25), Some(0.8))]
+        {
+            let v = Verify { time_step, element_length, fraction: None, seed: 0 };
+            let refined = run.refined_by(&v);
+            let want = base * v.time_step_factor();
+            assert!((refined.effective_time_step_s(distance_m) - want).abs() < 1e-15 * want, "{v:?}");
+            assert_eq!(refined.element_length_m, run.element_length_m * v.element_length_factor());
+            assert_eq!(refined.verify, None);
+        }
     }
 }

@@ -78,6 +78,7 @@ pub fn write_results(
     cases: &[StudyCase],
     rows: TableRows,
     facts: &TableFacts,
+    other_band: Option<crate::report::document::en_band::OtherBand>,
 ) -> Result<Written> {
     let filled = rows.finish(study, cases);
     // Every column, from the spill a chunk of rows at a time: the report reads fewer.
@@ -95,6 +96,7 @@ pub fn write_results(
     let mut warnings = case_warnings(cases, &shared_warnings(&study.cases));
     warnings.extend(contact_loss_warning(contact_loss_cases, first_lost));
     warnings.extend(crate::report::verdict::warnings::energy_balance_warning(&table));
+    warnings.extend(crate::report::verdict::warnings::verdict_flip_warning(&table, study.bounds()));
     let head = summary::SummaryHeader {
         name: &study.name,
         description: study.file.description.as_deref(),
@@ -107,9 +109,21 @@ pub fn write_results(
     };
     let labels = crate::report::verdict::bounds::CaseLabels::of(&table, stats.as_ref());
     let mut summary_text = summary::summary_markdown(&head, &table, study.bounds(), &violations, &labels);
+    if let Some(other) = other_band {
+        summary_text.push_str(&crate::report::document::en_band::en_band_definitions(
+            &table,
+            study.bounds(),
+            cases,
+            other,
+        ));
+    }
     let paper_rows: Vec<(usize, [f64; 7])> =
         cases.iter().enumerate().filter_map(|(row, c)| c.facts.paper_table1().map(|v| (row, v))).collect();
     summary_text.push_str(&summary::paper_section(&table, &paper_rows));
+    if let Some(credentials) = crate::report::document::credentials::credentials_section(&table, study.bounds(), cases)
+    {
+        summary_text.push_str(&credentials);
+    }
     summary_text.push_str(&summary::warnings_section(&warnings));
     if let Some(en) = crate::report::document::en1991::en1991_section(study, cases, &table) {
         summary_text.push_str(&en);

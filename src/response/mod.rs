@@ -11,8 +11,10 @@ pub mod peaks;
 pub mod recorder;
 pub mod schema;
 pub mod statistics;
+pub mod verification;
 
 pub use histories::Histories;
 pub use outcome::CaseOutcome;
 pub use peaks::{CasePeaks, ContactLoss, Extremes, RIGID_CONTACT_LOSS};
 pub use recorder::{PeakRecorder, RecorderPlan};
+pub use verification::Verification;

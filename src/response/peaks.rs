@@ -117,6 +117,10 @@ pub struct CasePeaks {
     /// contact columns are left empty.
     #[serde(default)]
     pub wheels_are_forces: bool,
+    /// The second, finer solution of a verified case (`run.verify`); `None` for a case
+    /// solved once.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verification: Option<super::Verification>,
 }
 
 /// How a row's `message` begins to say that a wheel went into tension under rigid

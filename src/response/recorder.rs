@@ -61,6 +61,7 @@ impl CasePeaks {
             energy_balance_error: f64::NAN,
             energy_balance_error_t_s: f64::NAN,
             wheels_are_forces: layout.wheels_are_forces,
+            verification: None,
         }
     }
 }

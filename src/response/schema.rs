@@ -39,6 +39,10 @@ pub enum Column {
         vehicle: usize,
         signal: &'static Signal,
     },
+    /// A peak column's relative change from the case's solution to its finer one
+    /// (`run.verify`): `<peak>_change`, `(finer - case) / |case|`
+    /// ([`crate::response::verification::relative_change`]).
+    Change(&'static PeakColumn),
     /// A statistic of a peak column over the random-track samples of a row of the
     /// statistics table.
     Statistic {
@@ -248,6 +252,11 @@ impl Column {
         if let Some(c) = name.strip_suffix("_t_s").and_then(peak_column) {
             return Column::PeakTime(c);
         }
+        if let Some(c) =
+            name.strip_suffix("_change").and_then(peak_column).filter(|c| super::verification::has_change(c.name))
+        {
+            return Column::Change(c);
+        }
         // Longest suffix first, so that `_p95_upper95` is not read as `_p95` of another.
         let mut statistics: Vec<&'static Statistic> = STATISTICS.iter().collect();
         statistics.sort_by_key(|s| std::cmp::Reverse(s.name.len()));
@@ -278,6 +287,7 @@ impl Column {
             Column::Param(name) => Cow::Owned(name.clone()),
             Column::Peak(c) => Cow::Borrowed(c.name),
             Column::PeakTime(c) => Cow::Owned(format!("{}_t_s", c.name)),
+            Column::Change(c) => Cow::Owned(format!("{}_change", c.name)),
             Column::Point { point, signal } => Cow::Owned(format!("bridge_p{point}_{}", signal.suffix)),
             Column::Vehicle { vehicle, signal } => Cow::Owned(format!("vehicle{vehicle}_{}", signal.suffix)),
             Column::Statistic { peak, statistic } => Cow::Owned(format!("{}_{}", peak.name, statistic.name)),
@@ -293,6 +303,7 @@ impl Column {
             Column::Param(name) => unit_of_name(name),
             Column::Peak(c) | Column::Statistic { peak: c, .. } => unit_of_name(c.name),
             Column::PeakTime(_) => "s",
+            Column::Change(_) => "1",
             Column::Point { signal, .. } => unit_of_name(signal.suffix),
             Column::Vehicle { signal, .. } => unit_of_name(signal.suffix),
         }
@@ -307,6 +318,11 @@ impl Column {
             Column::Param(_) => return None,
             Column::Peak(c) => c.label.to_string(),
             Column::PeakTime(c) => format!("Time of the peak: {} (s)", lowercase_first(c.label)),
+            Column::Change(c) => format!(
+                "Relative change of the peak when the case is solved again finer (run.verify), (finer - case) / \
+                 |case|: {}",
+                lowercase_first(c.label)
+            ),
             Column::Point { point, signal } => format!("Bridge {} at observation point {point}", signal.words),
             Column::Vehicle { vehicle, signal } => format!("Vehicle {vehicle} of the train: {}", signal.words),
             Column::Statistic { peak, statistic } => {
@@ -400,6 +416,9 @@ mod tests {
         for c in PEAK_COLUMNS {
             columns.push(Column::Peak(c));
             columns.push(Column::PeakTime(c));
+            if super::super::verification::has_change(c.name) {
+                columns.push(Column::Change(c));
+            }
             columns.extend(STATISTICS.iter().map(|statistic| Column::Statistic { peak: c, statistic }));
         }
         columns.extend(POINT_SIGNALS.iter().map(|signal| Column::Point { point: 2, signal }));
@@ -428,6 +447,8 @@ mod tests {
         assert_eq!(unit("layout.spans.0.second_moment_m4"), "m⁴");
         assert_eq!(unit("car_body_acc_ms2_p95"), "m/s²");
         assert_eq!(unit("bridge_p1_acc_en_ms2"), "m/s²");
+        assert_eq!(unit("contact_front_min_kn_change"), "1");
+        assert!(matches!(Column::parse("energy_balance_error_change"), Column::Param(_)), "no change of a credential");
         let words = |name: &str| Column::parse(name).words().unwrap_or_else(|| Column::param_words(name));
         assert_eq!(words("bridge_acc_ms2"), "Bridge acceleration, worst observation point (m/s²)");
         assert!(words("bridge_acc_ms2_t_s").starts_with("Time of the peak: bridge acceleration"));

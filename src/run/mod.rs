@@ -5,3 +5,4 @@ pub mod journal;
 pub mod runner;
 pub mod shard;
 pub mod slurm;
+pub mod verify;

@@ -77,11 +77,16 @@ pub fn run_cases_into(
                 .collect()
         };
         match models.iter().map(Result::as_ref).collect::<Result<Vec<&ValidCase>, _>>() {
-            Ok(valid) => run(&valid),
+            Ok(valid) => super::verify::verified(group, &valid, run(&valid)),
             // A model that no longer builds fails its case alone.
-            Err(_) => {
-                models.iter().map(|m| m.as_ref().map_err(Clone::clone).and_then(|v| run(&[v]).remove(0))).collect()
-            }
+            Err(_) => group
+                .iter()
+                .zip(&models)
+                .map(|(case, m)| {
+                    let v = m.as_ref().map_err(Clone::clone)?;
+                    super::verify::verified(&[case], &[v], run(&[v])).remove(0)
+                })
+                .collect(),
         }
     };
     run_batches_into(cases, &batches, options, solve, finished)

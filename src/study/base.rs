@@ -168,6 +168,11 @@ const NUMBER_OR_WORD: [&str; 1] = ["damping_ratio"];
 /// ... }`); serde checks the content.
 const WORD_OR_TABLE: [&str; 1] = ["contact"];
 
+/// Parameters a model leaves out of its JSON while they are unset (so that setting them
+/// is the only change to a model's fingerprint): a study may set them though the preset
+/// does not write them; serde checks the value.
+const OMITTED_WHEN_UNSET: [&str; 1] = ["run.verify"];
+
 /// Whether `v` may replace the preset's `slot` of the parameter named `key`: the same
 /// kind of value, or one of the kinds a parameter of [`NUMBER_OR_WORD`] or
 /// [`WORD_OR_TABLE`] takes.
@@ -203,6 +208,9 @@ pub(super) fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report:
                 path.push(Seg::Key(k.clone()));
                 match a.get_mut(k) {
                     Some(slot) => merge(slot, v, path, report),
+                    None if OMITTED_WHEN_UNSET.contains(&dotted(path).as_str()) => {
+                        a.insert(k.clone(), v.clone());
+                    }
                     None => {
                         let known: Vec<&str> = a.keys().map(String::as_str).collect();
                         let hint = did_you_mean(k, known.iter().copied());

@@ -225,6 +225,8 @@ pub struct CaseFacts {
     pub initial_state: InitialState,
     /// How the EN-band deck acceleration is taken (`observation.en_band`).
     pub en_band: crate::model::observation::EnBand,
+    /// `run.verify`: the case is solved a second time, finer, if it is in the sample.
+    pub verify: Option<crate::model::verify::Verify>,
     /// The row of `model::preset::PAPER_TABLE1` if the model is the paper's preset
     /// unchanged ([`CaseFacts::paper_table1`]).
     paper_table1_row: Option<u8>,
@@ -253,6 +255,7 @@ impl CaseFacts {
             approach_m: case.observation.approach_m,
             initial_state: case.run.initial_state,
             en_band: case.observation.en_band,
+            verify: case.run.verify,
             paper_table1_row: crate::model::preset::paper_table1_row(case).and_then(|r| u8::try_from(r).ok()),
             warnings: valid.warnings().to_vec(),
             lacks: NEEDS.iter().enumerate().filter(|(_, n)| n.check(case).is_err()).map(|(k, _)| 1 << k).sum(),

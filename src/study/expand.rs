@@ -43,7 +43,9 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
     check_grid_size(&file, &entries, &axes, report);
     for (i, b) in file.bounds.iter().enumerate() {
         if let Err((field, m)) = check_bound(b) {
-            report.value(&[Step::Key("bound"), Step::Index(i), Step::Key(field.key())], &b.column, m);
+            // The column names a bound; another field is named by its own key.
+            let key = if field == super::values::BoundField::Column { b.column.as_str() } else { field.key() };
+            report.value(&[Step::Key("bound"), Step::Index(i), Step::Key(field.key())], key, m);
         }
     }
     if !report.problems.is_empty() {

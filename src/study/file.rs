@@ -24,6 +24,7 @@
 //! [[bound]]                            # checks on the peak columns
 //! column = "bridge_acc_ms2"
 //! max = 3.5
+//! max_change = 0.02                    # and converged to 2 % (needs run.verify)
 //! clause = "EN 1990 A2, A2.4.4.2.1, ballasted track"
 //! ```
 
@@ -97,6 +98,11 @@ pub struct Bound {
     /// `p95`, `p95_upper95`): the bound then applies to each row of `stats.parquet`.
     #[serde(default)]
     pub statistic: Option<String>,
+    /// The largest relative change of the column allowed between each verified case's
+    /// solution and its finer one (`run.verify`; 0.02 = 2 %): the bound then also asks
+    /// that the value be converged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_change: Option<f64>,
     /// Where the limit comes from, shown with a violation.
     pub clause: Option<String>,
 }

@@ -217,8 +217,30 @@ fn check_statistic_bounds(file: &StudyFile, columns: &[String], cases: &[StudyCa
     }
 }
 
+/// A bound with `max_change` needs cases solved twice (`run.verify`): without one it could
+/// never be checked, and is refused before any case runs.
+fn check_change_bounds(file: &StudyFile, cases: &[StudyCase], report: &mut Report) {
+    if cases.iter().any(|c| c.facts.verify.is_some()) {
+        return;
+    }
+    for (i, b) in file.bounds.iter().enumerate() {
+        if b.max_change.is_some() {
+            report.value(
+                &[Step::Key("bound"), Step::Index(i), Step::Key("max_change")],
+                "max_change",
+                format!(
+                    "`max_change` bounds the change of `{}` between each case's solution and a finer one, and no \
+                     case of this study is solved twice: set `run.verify = {{ time_step = 0.5 }}` in [base]",
+                    b.column
+                ),
+            );
+        }
+    }
+}
+
 fn check_bounds_can_be_met(file: &StudyFile, columns: &[String], cases: &[StudyCase], report: &mut Report) {
     check_statistic_bounds(file, columns, cases, report);
+    check_change_bounds(file, cases, report);
     for (i, b) in file.bounds.iter().enumerate() {
         let Some(col) = crate::response::columns::peak_column(&b.column) else { continue };
         let mut why = None;

@@ -37,7 +37,7 @@ const AXIS_KEYS: [&str; 4] = ["name", "values", "range", "en1991"];
 
 const RANGE_KEYS: [&str; 3] = ["start", "stop", "step"];
 
-const BOUND_KEYS: [&str; 5] = ["column", "max", "min", "clause", "statistic"];
+const BOUND_KEYS: [&str; 6] = ["column", "max", "min", "max_change", "clause", "statistic"];
 
 /// Unknown keys in the fixed parts of the format, with the nearest known key.
 pub(super) fn check_structure(report: &mut Report) {

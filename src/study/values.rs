@@ -37,6 +37,7 @@ pub(super) enum BoundField {
     Max,
     Min,
     Statistic,
+    MaxChange,
 }
 
 impl BoundField {
@@ -47,6 +48,7 @@ impl BoundField {
             BoundField::Max => "max",
             BoundField::Min => "min",
             BoundField::Statistic => "statistic",
+            BoundField::MaxChange => "max_change",
         }
     }
 }
@@ -67,8 +69,31 @@ pub(super) fn check_bound(b: &Bound) -> Result<(), (BoundField, String)> {
         let names = crate::response::schema::Statistic::names().join(", ");
         return Err((BoundField::Statistic, format!("unknown statistic `{s}`; one of {names}")));
     }
+    if let Some(m) = b.max_change {
+        if !(m.is_finite() && m >= 0.0) {
+            return Err((
+                BoundField::MaxChange,
+                format!("max_change = {m}: the largest relative change allowed, a finite number >= 0 (0.02 = 2 %)"),
+            ));
+        }
+        if b.statistic.is_some() {
+            return Err((
+                BoundField::MaxChange,
+                "max_change applies to each case's peaks, not to a statistic over the samples: give it in a bound \
+                 on the peak column itself"
+                    .into(),
+            ));
+        }
+        if !crate::response::verification::has_change(&b.column) {
+            return Err((
+                BoundField::MaxChange,
+                format!("`{}` is a check of the solution itself, with no change to bound; bound it with max", b.column),
+            ));
+        }
+    }
     match (b.min, b.max) {
-        (None, None) => Err((BoundField::Column, "a bound needs `max`, `min` or both".into())),
+        (None, None) if b.max_change.is_some() => Ok(()),
+        (None, None) => Err((BoundField::Column, "a bound needs `max`, `min`, `max_change`, or several".into())),
         (lo, hi) if lo.is_some_and(|v| !v.is_finite()) || hi.is_some_and(|v| !v.is_finite()) => Err((
             if hi.is_some_and(|v| !v.is_finite()) { BoundField::Max } else { BoundField::Min },
             "bounds must be finite numbers".into(),

@@ -271,17 +271,27 @@ fn bounds_section(bounds: &[Bound], violations: &[Violation], labels: &CaseLabel
         let mine: Vec<&Violation> = violations.iter().filter(|v| v.bound == k).collect();
         let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).map_or("-".into(), |v| {
             let case = labels.case(v).map_or(String::new(), |c| format!(" (case {c})"));
-            match v.value() {
-                Some(x) => format!("{}{case}", crate::report::table::number::significant(x, 4)),
-                None => format!("no value{case}"),
+            match (&v.breach, v.value()) {
+                (crate::report::verdict::bounds::Breach::Unconverged { change, .. }, _) => {
+                    format!("changes {}{case}", crate::report::verdict::bounds::percent(*change))
+                }
+                (_, Some(x)) => format!("{}{case}", crate::report::table::number::significant(x, 4)),
+                (_, None) => format!("no value{case}"),
             }
         });
-        let range = match (b.min, b.max) {
+        let mut range = match (b.min, b.max) {
             (Some(lo), Some(hi)) => format!("{lo} to {hi}"),
             (Some(lo), None) => format!(">= {lo}"),
             (None, Some(hi)) => format!("<= {hi}"),
-            (None, None) => "-".into(),
+            (None, None) => String::new(),
         };
+        if let Some(m) = b.max_change {
+            let sep = if range.is_empty() { "" } else { ", " };
+            range = format!("{range}{sep}change <= {} %", 100.0 * m);
+        }
+        if range.is_empty() {
+            range = "-".into();
+        }
         let _ = writeln!(
             s,
             "| {} | {range} | {} | {} | {worst} |",

@@ -17,6 +17,7 @@ use super::{ColumnData, Interner, Numbers, PeakTable, Text};
 use crate::response::schema::{
     CaseValue, Column, Fixed, N_CASE_FIXED, PEAK_COLUMNS, POINT_SIGNALS, Status, VEHICLE_SIGNALS, case_fixed_columns,
 };
+use crate::response::verification::{has_change, relative_change};
 use crate::response::{CaseOutcome, CasePeaks};
 use crate::study::{Study, StudyCase};
 use std::collections::{HashMap, HashSet};
@@ -39,14 +40,18 @@ enum Cell {
     Point(usize, usize),
     /// Signal `j` of [`VEHICLE_SIGNALS`] of vehicle `k`.
     Vehicle(usize, usize),
+    /// The relative change of peak column `k` in the case's finer solution
+    /// (`run.verify`): infinite from a zero to something, so kept when infinite.
+    Change(usize),
 }
 
 /// A case's numbers for the peak table (`NaN` where a cell is empty).
 #[derive(Debug, Clone, PartialEq)]
 struct RowNumbers {
     /// Each peak column's value, then each one's time (s, rounded to the case's time
-    /// step), the fixed columns the case fills ([`N_CASE_FIXED`]), [`PER_POINT`] numbers per extra
-    /// bridge point, [`PER_VEHICLE`] per vehicle.
+    /// step), the fixed columns the case fills ([`N_CASE_FIXED`]), each peak column's
+    /// change in the finer solution (NaN for a case solved once), [`PER_POINT`] numbers
+    /// per extra bridge point, [`PER_VEHICLE`] per vehicle.
     numbers: Box<[f64]>,
     /// Bridge points observed (the first is the main one).
     n_points: usize,
@@ -54,8 +59,10 @@ struct RowNumbers {
     n_vehicles: usize,
 }
 
+/// Where the changes in the finer solution start.
+const CHANGES_AT: usize = 2 * PEAK_COLUMNS.len() + N_CASE_FIXED;
 /// Where the extra bridge points' numbers start.
-const POINTS_AT: usize = 2 * PEAK_COLUMNS.len() + N_CASE_FIXED;
+const POINTS_AT: usize = CHANGES_AT + PEAK_COLUMNS.len();
 
 impl RowNumbers {
     /// The numbers of a case's peaks, with its time step `dt` (s) to round the times to.
@@ -69,6 +76,10 @@ impl RowNumbers {
         numbers.extend(PEAK_COLUMNS.iter().map(|c| time((c.time)(p))));
         numbers.extend(case_fixed_columns().map(|(_, value)| match value {
             CaseValue::Time(t) => time(t(p)),
+        }));
+        numbers.extend(PEAK_COLUMNS.iter().enumerate().map(|(k, c)| match &p.verification {
+            Some(v) => relative_change((c.value)(p), v.refined_value(k)),
+            None => f64::NAN,
         }));
         for k in 1..p.bridge_disp.len() {
             numbers.extend(POINT_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
@@ -84,9 +95,12 @@ impl RowNumbers {
         Self { numbers: Box::default(), n_points: 0, n_vehicles: 0 }
     }
 
-    /// The number `cell`, if it is finite.
+    /// The number `cell`, if it is finite (a change also if it is infinite).
     fn get(&self, cell: Cell) -> Option<f64> {
         let at = match cell {
+            Cell::Change(k) => {
+                return self.numbers.get(CHANGES_AT + k).copied().filter(|v| !v.is_nan());
+            }
             Cell::Peak(k) => k,
             Cell::PeakTime(k) => PEAK_COLUMNS.len() + k,
             Cell::Fixed(j) => 2 * PEAK_COLUMNS.len() + j,
@@ -192,6 +206,9 @@ pub struct TableRows {
     /// Every row's numbers, where they were spilled (`None` for a case not, or not yet, run).
     spill: RowSpill,
     spilled: Vec<Option<RowAt>>,
+    /// Some case of the study is solved twice (`run.verify`): the table has a change
+    /// column per peak column, held (bounds read them).
+    verifies: bool,
     /// The most extra bridge points any case has: a table has as many sets of columns.
     extra_points: usize,
     /// The most vehicles any case has.
@@ -291,10 +308,13 @@ impl TableRows {
 
     fn with_spill(study: &Study, cases: &[StudyCase], spill: RowSpill) -> Self {
         let n = cases.len();
+        let verifies = study.cases.iter().any(|c| c.facts.verify.is_some());
+        let changes = if verifies { PEAK_COLUMNS.len() } else { 0 };
         Self {
             rows: RowIndex::of(cases),
             study_wide: crate::study::shared_warnings(&study.cases),
-            peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + N_CASE_FIXED],
+            peaks: vec![Numbers::empty(n); PEAK_COLUMNS.len() + N_CASE_FIXED + changes],
+            verifies,
             spill,
             spilled: vec![None; n],
             extra_points: 0,
@@ -328,7 +348,11 @@ impl TableRows {
         let row = CaseRow::of(case, outcome);
         let p = PEAK_COLUMNS.len();
         for (k, column) in self.peaks.iter_mut().enumerate() {
-            let cell = if k < p { Cell::Peak(k) } else { Cell::Fixed(k - p) };
+            let cell = match k {
+                k if k < p => Cell::Peak(k),
+                k if k < p + N_CASE_FIXED => Cell::Fixed(k - p),
+                k => Cell::Change(k - p - N_CASE_FIXED),
+            };
             column.set(r, row.numbers.get(cell));
         }
         self.extra_points = self.extra_points.max(row.numbers.n_points.saturating_sub(1));
@@ -400,6 +424,14 @@ impl TableRows {
         }
         for (fixed, _) in case_fixed_columns() {
             columns.push((fixed.name.into(), Held(ColumnData::Number(peaks.next().unwrap_or_default()))));
+        }
+        if self.verifies {
+            for col in PEAK_COLUMNS {
+                let change = peaks.next().unwrap_or_default();
+                if has_change(col.name) {
+                    columns.push((Column::Change(col).name().into_owned(), Held(ColumnData::Number(change))));
+                }
+            }
         }
         let mut report = vec![];
         let columns = columns

@@ -17,6 +17,9 @@ pub enum Breach {
     Below { value: f64, limit: f64 },
     /// There is no value to check, and why (one text for every case that lacks it alike).
     Missing { why: Text },
+    /// The value moves by more than the bound's `max_change` when the case is solved
+    /// finer (`run.verify`): `change` is `(finer - case) / |case|`.
+    Unconverged { change: f64, limit: f64 },
 }
 
 /// One case (or the whole table) outside one bound. It names its case by row, and its
@@ -63,7 +66,22 @@ impl Violation {
     pub fn value(&self) -> Option<f64> {
         match self.breach {
             Breach::Above { value, .. } | Breach::Below { value, .. } => Some(value),
-            Breach::Missing { .. } => None,
+            Breach::Missing { .. } | Breach::Unconverged { .. } => None,
+        }
+    }
+
+    /// What stands in place of a value the violation has not: why it is missing, or how
+    /// far it moves in the finer solution.
+    pub fn instead_of_value(&self) -> Option<String> {
+        match &self.breach {
+            Breach::Missing { why } => Some(format!("{} cannot be checked: {why}", self.column)),
+            Breach::Unconverged { change, limit } => Some(format!(
+                "{} changes by {} when solved finer (run.verify), more than max_change = {}",
+                self.column,
+                percent(*change),
+                percent(*limit).trim_start_matches('+')
+            )),
+            _ => None,
         }
     }
 
@@ -73,8 +91,17 @@ impl Violation {
             Breach::Above { value, limit } => value - limit,
             Breach::Below { value, limit } => limit - value,
             Breach::Missing { .. } => f64::INFINITY,
+            Breach::Unconverged { change, limit } => change.abs() - limit,
         }
     }
+}
+
+/// A relative change in per cent with its sign: `+31.3 %`, `-87.6 %`, `+inf %` (from 0).
+pub fn percent(change: f64) -> String {
+    if change.is_infinite() {
+        return format!("{}inf % (from zero)", if change > 0.0 { "+" } else { "-" });
+    }
+    format!("{:+.1} %", 100.0 * change)
 }
 
 impl std::fmt::Display for Violation {
@@ -83,7 +110,9 @@ impl std::fmt::Display for Violation {
         match &self.breach {
             Breach::Above { value, limit } => write!(f, "{} = {value} > max = {limit}", self.column)?,
             Breach::Below { value, limit } => write!(f, "{} = {value} < min = {limit}", self.column)?,
-            Breach::Missing { why } => write!(f, "{} cannot be checked: {why}", self.column)?,
+            Breach::Missing { .. } | Breach::Unconverged { .. } => {
+                write!(f, "{}", self.instead_of_value().unwrap_or_default())?
+            }
         }
         if let Some(c) = &self.clause {
             write!(f, " ({c})")?;
@@ -174,7 +203,15 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
                     clause: texts[k].1.clone(),
                 })
             };
+            if let Some(limit) = b.max_change {
+                match change_of(table, &b.column, row) {
+                    Err(why) => push(Breach::Missing { why: whys.text(&why) }),
+                    Ok(Some(change)) if change.abs() > limit => push(Breach::Unconverged { change, limit }),
+                    Ok(_) => {}
+                }
+            }
             match value {
+                Err(_) if b.min.is_none() && b.max.is_none() => {}
                 Err(why) => push(Breach::Missing { why: whys.text(&why) }),
                 Ok(v) => {
                     if let Some(hi) = b.max
@@ -192,6 +229,19 @@ pub fn check_bounds(table: &PeakTable, bounds: &[Bound]) -> Vec<Violation> {
         }
     }
     out
+}
+
+/// The change of `column` in row `row` between the case's solution and its finer one:
+/// `None` where the case was not verified (not in the sample, or the column empty);
+/// an error if the table has no change column (its cases were solved once).
+fn change_of(table: &PeakTable, column: &str, row: usize) -> Result<Option<f64>, String> {
+    let name = format!("{column}_change");
+    match table.numbers(&name) {
+        None => Err(format!(
+            "the table has no column `{name}`: its cases were solved once, so max_change cannot be checked (run.verify)"
+        )),
+        Some(changes) => Ok(changes.get(row).filter(|c| !c.is_nan())),
+    }
 }
 
 #[cfg(test)]
@@ -215,6 +265,31 @@ mod tests {
     }
 
     #[test]
+    fn max_change_fails_the_verified_rows_that_move_too_much_and_needs_a_change_column() {
+        let mut t = table(4);
+        // Rows 0..3: moves 1 %, 10 %, from zero to something, not verified.
+        let changes: Numbers = [Some(0.01), Some(-0.10), Some(f64::INFINITY), None].into_iter().collect();
+        let bound = Bound {
+            column: "bridge_disp_mm".into(),
+            max: None,
+            min: None,
+            statistic: None,
+            max_change: Some(0.05),
+            clause: None,
+        };
+        let none = check_bounds(&t, std::slice::from_ref(&bound));
+        assert_eq!(none.len(), 4, "no change column: every row that ran cannot be checked");
+        assert!(none.iter().all(|v| matches!(v.breach, Breach::Missing { .. })));
+        t.columns.push(("bridge_disp_mm_change".into(), ColumnData::Number(changes)));
+        let v = check_bounds(&t, &[bound]);
+        let rows: Vec<Option<usize>> = v.iter().map(|v| v.row).collect();
+        assert_eq!(rows, [Some(1), Some(2)]);
+        assert_eq!(v[0].breach, Breach::Unconverged { change: -0.10, limit: 0.05 });
+        assert!(v[0].to_string().contains("changes by -10.0 %"), "{}", v[0]);
+        assert!(v[1].to_string().contains("inf % (from zero)"), "{}", v[1]);
+    }
+
+    #[test]
     fn violations_name_their_rows_and_share_their_bounds_texts() {
         let t = table(5);
         let bound = Bound {
@@ -222,6 +297,7 @@ mod tests {
             max: Some(-1.0),
             min: None,
             statistic: None,
+            max_change: None,
             clause: Some("made up".into()),
         };
         let v = check_bounds(&t, &[bound.clone(), bound]);

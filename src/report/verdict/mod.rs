@@ -71,6 +71,9 @@ pub struct BoundResult {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub statistic: Option<String>,
+    /// The largest relative change allowed in the finer solution (`run.verify`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_change: Option<f64>,
     pub clause: Option<String>,
     /// Rows the bound was checked on (cases that ran, or rows of statistics).
     pub checked: usize,
@@ -91,11 +94,17 @@ impl BoundResult {
             Some(s) => format!("{s}({})", self.column),
             None => self.column.clone(),
         };
-        match (self.min, self.max) {
+        let limits = match (self.min, self.max) {
             (Some(lo), Some(hi)) => format!("{lo} <= {column} <= {hi}"),
             (Some(lo), None) => format!("{column} >= {lo}"),
             (None, Some(hi)) => format!("{column} <= {hi}"),
+            (None, None) if self.max_change.is_some() => String::new(),
             (None, None) => format!("{column} (no limit)"),
+        };
+        match self.max_change {
+            Some(m) if limits.is_empty() => format!("|{column}_change| <= {m}"),
+            Some(m) => format!("{limits}, |change| <= {m}"),
+            None => limits,
         }
     }
 
@@ -147,7 +156,8 @@ pub struct ViolationRecord {
     pub bound: usize,
     #[serde(serialize_with = "text")]
     pub column: Text,
-    /// `above`, `below` or `missing`.
+    /// `above`, `below`, `missing` or `unconverged` (then `value` is the relative change
+    /// and `limit` the bound's `max_change`).
     pub kind: &'static str,
     pub value: Option<f64>,
     pub limit: Option<f64>,
@@ -175,6 +185,7 @@ impl ViolationRecord {
             Breach::Above { value, limit } => ("above", Some(*value), Some(*limit), None),
             Breach::Below { value, limit } => ("below", Some(*value), Some(*limit), None),
             Breach::Missing { why } => ("missing", None, None, Some(why.clone())),
+            Breach::Unconverged { change, limit } => ("unconverged", Some(*change), Some(*limit), None),
         };
         Self { case: labels.case(v), bound: v.bound, column: v.column.clone(), kind, value, limit, why }
     }
@@ -452,10 +463,7 @@ fn bound_result(
         }
     }
     let worst = mine.iter().max_by(|a, c| a.excess().total_cmp(&c.excess()));
-    let worst_missing = worst.and_then(|v| match &v.breach {
-        Breach::Missing { why } => Some(format!("{} cannot be checked: {why}", v.column)),
-        _ => None,
-    });
+    let worst_missing = worst.and_then(|v| v.instead_of_value());
     let (worst_case, worst_value) = match worst {
         Some(v) => (Some(labels.case(v).unwrap_or_else(|| "(no rows)".into())), v.value()),
         None => match (closest, table) {
@@ -469,6 +477,7 @@ fn bound_result(
         min: b.min,
         max: b.max,
         statistic: b.statistic.clone(),
+        max_change: b.max_change,
         clause: b.clause.clone(),
         checked,
         violations: mine.len(),

@@ -110,3 +110,70 @@ pub fn energy_balance_warning(table: &crate::report::table::PeakTable) -> Option
         every_case: false,
     })
 }
+
+/// The bound checks whose verdict differs between a verified case's solution and its
+/// finer one (`run.verify`), as (row, bound index, value, finer value), in row order.
+/// The finer value is the table's value and change taken back
+/// ([`crate::response::verification::refined_of`]); from a zero it is the nearest value
+/// on the change's side, so that `contact_loss_s <= 0` flips when only the finer solution
+/// loses contact.
+pub fn verdict_flips(
+    table: &crate::report::table::PeakTable,
+    bounds: &[crate::study::Bound],
+) -> Vec<(usize, usize, f64, f64)> {
+    let mut flips = vec![];
+    let checked: Vec<(usize, &crate::study::Bound, _, _)> = bounds
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.statistic.is_none() && (b.min.is_some() || b.max.is_some()))
+        .filter_map(|(k, b)| Some((k, b, table.numbers(&b.column)?, table.numbers(&format!("{}_change", b.column))?)))
+        .collect();
+    if checked.is_empty() {
+        return flips;
+    }
+    let passes = |b: &crate::study::Bound, v: f64| b.min.is_none_or(|lo| v >= lo) && b.max.is_none_or(|hi| v <= hi);
+    for row in (0..table.n_rows()).filter(|&r| table.ran(r)) {
+        for (k, b, values, changes) in &checked {
+            let (Some(value), Some(change)) = (values.get(row), changes.get(row)) else { continue };
+            if !value.is_finite() || change.is_nan() {
+                continue;
+            }
+            let finer = match crate::response::verification::refined_of(value, change) {
+                f if f.is_finite() => f,
+                _ => f64::MIN_POSITIVE.copysign(change),
+            };
+            if passes(b, value) != passes(b, finer) {
+                flips.push((row, *k, value, finer));
+            }
+        }
+    }
+    flips
+}
+
+/// The warning for the verified cases in which some bound's verdict differs between the
+/// case's solution and its finer one ([`verdict_flips`]); `None` when there are none.
+pub fn verdict_flip_warning(
+    table: &crate::report::table::PeakTable,
+    bounds: &[crate::study::Bound],
+) -> Option<WarningNote> {
+    let flips = verdict_flips(table, bounds);
+    let &(row, k, value, finer) = flips.first()?;
+    let mut rows: Vec<usize> = flips.iter().map(|f| f.0).collect();
+    rows.dedup();
+    let digits = |v: f64| crate::report::table::number::significant(v, 4);
+    Some(WarningNote {
+        kind: "verdict_flip".into(),
+        text: format!(
+            "a bound's verdict differs between the case's solution and its finer one (run.verify), e.g. {} = {} \
+             against {} finer (bound {}): the verdict rests on the discretisation; refine run.time_step_s (or \
+             run.element_length_m) until both solutions agree, or bound the change with max_change",
+            bounds[k].column,
+            digits(value),
+            digits(finer),
+            k + 1
+        ),
+        cases: rows.len(),
+        first_case: table.case_label(row),
+        every_case: false,
+    })
+}
