@@ -5,12 +5,14 @@
 #
 #   benches/paired.sh N "A COMMAND" "B COMMAND"
 #
-# Each command is split into words as the shell splits them; its output is discarded.
+# Each command is split into words as the shell splits them; its output is discarded. A
+# command may fail (a study that exits 3 is timed as well): time notes the status on a
+# line of its own, above the times, so only its last line is read.
 set -euo pipefail
 n=$1; a=$2; b=$3
 t="$(mktemp)"
 trap 'rm -f "$t"' EXIT
-run() { /usr/bin/time -f '%U %S %e' -o "$t" $1 >/dev/null 2>&1 || true; awk '{printf "%.3f %.3f\n", $1 + $2, $3}' "$t"; }
+run() { /usr/bin/time -f '%U %S %e' -o "$t" $1 >/dev/null 2>&1 || true; tail -n 1 "$t" | awk '{printf "%.3f %.3f\n", $1 + $2, $3}'; }
 run "$a" >/dev/null; run "$b" >/dev/null
 cpu=(); wall=()
 for ((k = 1; k <= n; k++)); do
