@@ -141,6 +141,22 @@ fn merge_names_missing_and_doubled_cases_and_foreign_parts() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("are not shards of one study"), "{err}");
 
+    // A part of the same cases under another bound is refused too, in either order: the
+    // merged verdict would depend on which part came first.
+    let bounded = dir.join("bounded.toml");
+    std::fs::write(&bounded, study_text().replace("max = 10.0", "max = 0.01")).unwrap();
+    let strict = run_shards(&bounded, &dir.join("bounded"), 3);
+    for given in [
+        [parts[0].clone(), strict[1].clone(), parts[2].clone()],
+        [strict[0].clone(), parts[1].clone(), strict[2].clone()],
+    ] {
+        let o = merge(&given, &dir.join("m-bounds"));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("ran different study files"), "{err}");
+        assert!(!dir.join("m-bounds/peaks.csv").exists());
+    }
+
     // Parts whose records are another study's (their outcomes.jsonl replaced; each record
     // is whole and checked, but of another model): refused, naming the first such case
     // in the study's order, whatever order the parts are given in.

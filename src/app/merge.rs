@@ -101,6 +101,20 @@ fn common_study(parts: &[Part]) -> Result<Study> {
             );
         }
     }
+    // The same cases are not enough: the parts' study files must agree on everything,
+    // bounds included, or the merged verdict would depend on the order of the parts.
+    let file_of = |p: &Part| toml::from_str::<crate::study::StudyFile>(&p.manifest.study).ok();
+    let first_file = file_of(&parts[0]);
+    if let Some(p) = parts[1..].iter().find(|p| file_of(p) != first_file) {
+        bail!(
+            "{} and {} are shards of one grid of cases but ran different study files ({} and {}: their bounds, \
+             random profile or description differ): merge the shards of one study file",
+            parts[0].dir(),
+            p.dir(),
+            first.study_file,
+            p.manifest.study_file
+        );
+    }
     let study = Study::from_text(Path::new(&first.study_file), &first.study).map_err(UsageError)?;
     if study_fingerprint(&study) != first.study_fingerprint {
         bail!(

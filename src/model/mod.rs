@@ -16,6 +16,7 @@ pub mod section;
 pub mod settings;
 pub mod track;
 pub mod train;
+pub mod unused;
 pub mod vehicle;
 pub mod verify;
 

@@ -273,6 +273,19 @@ impl RandomIrregularity {
                     ));
                 }
             }
+            // The PSD is zero outside the table: a table outside the band is a flat track.
+            let (first, last) = (table[0][0], table[table.len() - 1][0]);
+            let (lo, hi) = (2.0 * std::f64::consts::PI / long, 2.0 * std::f64::consts::PI / short);
+            if last <= lo || first >= hi {
+                return Err(ModelError::inconsistent(
+                    t,
+                    format!(
+                        "covers wavenumbers {first}-{last} rad/m, outside the band of the profile, {lo:.4}-{hi:.4} \
+                         rad/m (wavelengths {short}-{long} m): the PSD is zero outside its table, so the profile \
+                         would be flat; give the table in rad/m over the band, or set wavelength_m"
+                    ),
+                ));
+            }
         }
         Ok(())
     }

@@ -64,6 +64,38 @@ pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case>
     }
 }
 
+/// The study keys that decide whether another parameter is used: the contact law, the
+/// track model, how the train is given, the vehicle model.
+const DECIDING: [&str; 5] = ["run.contact", "track.model", "train", "run.vehicle_model", "vehicle"];
+
+/// Reports each `[base]` override that `case` (the base case) does not use
+/// ([`crate::model::unused`]), unless an axis or a case entry (`keys`) sets one of the
+/// parameters that decide it, in which case some case may use it.
+pub(super) fn unused_overrides(base: &toml::Table, case: &Case, keys: &[&str], report: &mut Report) {
+    if keys.iter().any(|k| DECIDING.iter().any(|d| k.starts_with(d))) {
+        return;
+    }
+    let mut overrides = base.clone();
+    overrides.remove("preset");
+    let Ok(overrides) = serde_json::to_value(&overrides) else { return };
+    let mut leaves = vec![];
+    leaf_paths(&overrides, &mut vec![], &mut leaves);
+    for path in leaves {
+        let at = crate::model::ParamPath::parse(&dotted(&path));
+        if let Some(why) = crate::model::unused::unused_by(case, &at) {
+            report.value(
+                &steps(&path),
+                &dotted(&path),
+                format!("`{}` is not used by the study's cases: {why}", dotted(&path)),
+            );
+        }
+    }
+}
+
+/// Lists the model leaves empty on purpose (`train.axles = []`), which would run the
+/// preset's vehicle as if they were not given.
+const NOT_EMPTY: [&str; 2] = ["train.axles", "train.vehicles"];
+
 /// Reports the non-finite numbers and the dates in `v` (at `path`), which no model
 /// parameter can hold.
 fn unrepresentable(v: &toml::Value, path: &mut Vec<Seg>, report: &mut Report) {
@@ -238,6 +270,14 @@ pub(super) fn merge(into: &mut Value, over: &Value, path: &mut Vec<Seg>, report:
                 }
                 path.pop();
             }
+        }
+        (Value::Array(_), Value::Array(b)) if b.is_empty() && NOT_EMPTY.contains(&dotted(path).as_str()) => {
+            let at = dotted(path);
+            report.value(
+                &steps(path),
+                &at,
+                format!("`{at} = []` gives no train, and the preset's vehicle would run instead: leave `{at}` out, or list the train"),
+            );
         }
         (Value::Array(a), Value::Array(b)) => {
             let template = a.first().filter(|t| t.is_object()).cloned();

@@ -36,6 +36,24 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
         }
         b
     });
+    if file.random.is_some() {
+        let axis = file.axes.iter().any(|a| a.name == "irregularity");
+        let every_case = !file.cases.is_empty() && file.cases.iter().all(|c| c.contains_key("irregularity"));
+        if !(axis || every_case) {
+            report.key(
+                &[Step::Key("random")],
+                "random",
+                "`[random]` gives the profile of the cases whose irregularity is random, and some cases of this study \
+                 set no `irregularity`: say which are random, with an `irregularity` axis or key (`random`, \
+                 `random_and_dip`, ... or `smooth`)",
+            );
+        }
+    }
+    if let Some(b) = &base {
+        let mut keys: Vec<&str> = file.axes.iter().map(|a| a.name.as_str()).collect();
+        keys.extend(file.cases.iter().flat_map(|c| c.keys().map(String::as_str)));
+        super::base::unused_overrides(&file.base, b, &keys, report);
+    }
     let base_tree = base.as_ref().and_then(|b| serde_json::to_value(b).ok());
     let (mut columns, entries) = explicit_cases(&file, base_tree.as_ref(), report)?;
     let n0_hz = super::en_speeds::base_n0_hz(base.as_ref());

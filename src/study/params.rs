@@ -415,7 +415,43 @@ pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, Ap
             }
         }
     }
+    refuse_unused(&case, assignments)?;
     Ok(case)
+}
+
+/// A parameter the built `case` does not use ([`crate::model::unused`]) is an error: an
+/// axis over it would give identical rows.
+fn refuse_unused(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<(), ApplyError> {
+    use crate::model::unused::{moving_forces_ignore_the_profile, unused_by, wheels_ride_the_profile};
+    for (p, _) in assignments {
+        if let Param::Path(path) = p
+            && let Some(why) = unused_by(case, path)
+        {
+            return Err(ApplyError {
+                message: format!("`{}` is set, but this case does not use it: {why}", p.name()),
+                keys: vec![p.name()],
+            });
+        }
+    }
+    let profile = case.irregularities.random.is_some() || !case.irregularities.dips.is_empty();
+    if profile && !wheels_ride_the_profile(case) {
+        let keys: Vec<String> = assignments
+            .iter()
+            .filter(|(p, _)| p.is_irregularity() || *p == Param::Sample)
+            .map(|(p, _)| p.name())
+            .collect();
+        if !keys.is_empty() {
+            return Err(ApplyError {
+                message: format!(
+                    "`{}` is set, but this case does not use it: {}",
+                    keys[0],
+                    moving_forces_ignore_the_profile()
+                ),
+                keys,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// An integrator by name: `average_acceleration`, `damped_newmark` (γ = 0.55),
@@ -483,15 +519,22 @@ fn irregularities(case: &Case, assignments: &[(Param, AxisValue)]) -> Result<Irr
         length_m: number(&Param::DipLengthM).unwrap_or(1.0),
         centre_m: number(&Param::DipCentreM).unwrap_or(void.map_or(here, |v| v.start_m)),
     });
-    // The random part: the case's own (a study's `[random]` table, or `[base]`), else the
-    // preset's default profile.
-    let random = kind.has_random().then(|| {
-        case.irregularities
-            .random
-            .clone()
-            .or_else(|| crate::model::preset::paper_irregularities(IrregularityKind::RANDOM).random)
-            .expect("the preset's random kind has a profile")
-    });
+    // The random part: the case's own (a study's `[random]` table, or `[base]`); a random
+    // irregularity without a spectrum is refused, not run on a default one.
+    let random = match (kind.has_random(), &case.irregularities.random) {
+        (false, _) => None,
+        (true, Some(r)) => Some(r.clone()),
+        (true, None) => {
+            return Err(ApplyError {
+                message: format!(
+                    "irregularity `{}` needs a random profile, and the study gives none: add a `[random]` table \
+                     with its spectrum, e.g. `[random]` `spectrum = \"german_low\"` `samples = 59`",
+                    kind.name()
+                ),
+                keys: vec![Param::Irregularity.name()],
+            });
+        }
+    };
     Ok(Irregularities { dips: dip.into_iter().collect(), voids: void.into_iter().collect(), random })
 }
 
