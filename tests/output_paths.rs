@@ -156,3 +156,63 @@ fn control_characters_of_a_study_never_reach_the_terminal_or_the_summary() {
     assert!(summary.contains("red \\u{1b}[31m here") && summary.contains("EN \\u{1b}]0;title\\u{7}"), "{summary}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every file under `dir`, relative to it, sorted.
+fn files_under(dir: &Path) -> Vec<String> {
+    let mut out = vec![];
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().display().to_string());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// TEST GOAL: a run, a check, a profile and a plot write nothing but what the user
+/// named: run in an empty folder with their own TMPDIR and HOME, the folder afterwards
+/// holds the study, the output folder's files, the JUnit reports, the profile's and the
+/// plot's files, and TMPDIR and HOME hold nothing (the atomic writes' temporary files are
+/// renamed or removed, the run's progress records cleared).
+#[test]
+fn nothing_is_written_outside_the_named_folders_and_files() {
+    let dir = scratch("nothing-else");
+    let (tmp, home) = (dir.join("tmp"), dir.join("home"));
+    std::fs::create_dir_all(&tmp).unwrap();
+    std::fs::create_dir_all(&home).unwrap();
+    let study = dir.join("s.toml");
+    std::fs::write(&study, common::small_study("s", "[[axis]]\nname = \"speed_ms\"\nvalues = [20.0, 30.0]\n")).unwrap();
+    let env = |c: &mut std::process::Command| {
+        c.current_dir(&dir).env("TMPDIR", &tmp).env("HOME", &home);
+    };
+    let runs: [&[&str]; 4] = [
+        &["run", "s.toml", "--out", "out", "--junit", "run.xml"],
+        &["check", "out/peaks.parquet", "--bounds", "s.toml", "--junit", "check.xml"],
+        &["profile", "s.toml", "--case", "0", "--out", "profile.csv"],
+        &["plot", "out/peaks.parquet", "--x", "speed_ms", "--y", "bridge_disp_mm", "--out", "plot"],
+    ];
+    for args in runs {
+        let mut c = command();
+        c.args(args);
+        env(&mut c);
+        let o = c.output().unwrap();
+        assert!(matches!(code(&o), 0 | 3), "{args:?}: {}", stderr(&o));
+    }
+    let files = files_under(&dir);
+    let outside: Vec<&String> = files
+        .iter()
+        .filter(|f| {
+            let named = ["s.toml", "run.xml", "check.xml", "profile.csv", "profile.parquet", "plot.png", "plot.svg"];
+            !(f.starts_with("out/") || named.contains(&f.as_str()))
+        })
+        .collect();
+    assert!(outside.is_empty(), "written outside what was named: {outside:?} (all: {files:?})");
+    assert!(files.iter().any(|f| f == "out/peaks.parquet") && files.iter().any(|f| f == "profile.csv"), "{files:?}");
+    assert!(!files.iter().any(|f| f.contains(".tmp") || f.contains("progress/")), "leftovers: {files:?}");
+}

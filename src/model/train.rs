@@ -62,6 +62,11 @@ impl Default for Train {
 /// Largest train accepted.
 pub const MAX_VEHICLES: usize = 100;
 
+/// Most axles a train given by its axle loads may have: ten times the longest passenger
+/// train of EN 1991-2 Annex D (about 100 axles), room for a long freight train; a longer
+/// list is surely not one train (200,000 axles ran for minutes at gigabytes).
+pub const MAX_AXLES: usize = 1000;
+
 impl Train {
     /// The vehicles front to rear, given the case's single `vehicle`; an HSLM train is one
     /// vehicle of moving forces.
@@ -134,6 +139,13 @@ impl Train {
             return Ok(());
         }
         let axles = ParamPath::parse("train.axles");
+        if self.axles.len() > MAX_AXLES {
+            return Err(ModelError::invalid(
+                axles,
+                self.axles.len() as f64,
+                format!("at most {MAX_AXLES} axles: a longer list is not one train"),
+            ));
+        }
         if self.hslm.is_some() || !self.vehicles.is_empty() || self.count != 1 || self.coupling_distance_m != 0.0 {
             let other = if self.hslm.is_some() {
                 "train.hslm"

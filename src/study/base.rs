@@ -52,7 +52,9 @@ pub(super) fn base_case(base: &toml::Table, report: &mut Report) -> Option<Case>
                 let mut scratch = Report { map: report.map, problems: vec![] };
                 merge(&mut alone, &only(&overrides, &path), &mut vec![], &mut scratch);
                 if let Err(e) = serde_json::from_value::<Case>(alone) {
-                    report.value(&steps(&path), &dotted(&path), e.to_string());
+                    let word = value_at(&overrides, &path).and_then(|v| v.as_str().map(str::to_string));
+                    let message = super::explain_untagged(&e.to_string(), word.as_deref());
+                    report.value(&steps(&path), &dotted(&path), message);
                     located = true;
                 }
             }
@@ -136,6 +138,15 @@ fn leaf_paths(v: &Value, path: &mut Vec<Seg>, out: &mut Vec<Vec<Seg>>) {
             }
         }
         _ => out.push(path.clone()),
+    }
+}
+
+/// The value of `v` at `path`, if there is one.
+fn value_at<'a>(v: &'a Value, path: &[Seg]) -> Option<&'a Value> {
+    match path.split_first() {
+        None => Some(v),
+        Some((Seg::Key(k), rest)) => value_at(v.get(k)?, rest),
+        Some((Seg::Index(i), rest)) => value_at(v.get(*i)?, rest),
     }
 }
 

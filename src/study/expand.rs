@@ -155,12 +155,21 @@ fn axes(
 ) -> Vec<(String, Vec<AxisValue>)> {
     let mut axes: Vec<(String, Vec<AxisValue>)> = vec![];
     // `[random] samples = N`: an axis `sample` over 0..N-1, the last (fastest) one.
-    let shorthand = file.random.as_ref().and_then(|r| r.samples).map(|n| super::file::AxisDef {
-        name: "sample".into(),
-        values: None,
-        range: Some(super::file::RangeDef { start: 0.0, stop: n.saturating_sub(1) as f64, step: 1.0 }),
-        en1991: None,
-    });
+    let too_many = file.random.as_ref().and_then(|r| r.samples).filter(|&n| n > MAX_CASES as u64);
+    if let Some(n) = too_many {
+        report.value(
+            &[Step::Key("random"), Step::Key("samples")],
+            "samples",
+            format!("samples = {n} is more than the {MAX_CASES} cases a study may have"),
+        );
+    }
+    let shorthand =
+        file.random.as_ref().and_then(|r| r.samples).filter(|_| too_many.is_none()).map(|n| super::file::AxisDef {
+            name: "sample".into(),
+            values: None,
+            range: Some(super::file::RangeDef { start: 0.0, stop: n.saturating_sub(1) as f64, step: 1.0 }),
+            en1991: None,
+        });
     if file.random.as_ref().and_then(|r| r.samples) == Some(0) {
         report.value(&[Step::Key("random"), Step::Key("samples")], "samples", "at least 1 sample");
     }

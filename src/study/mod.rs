@@ -104,7 +104,9 @@ impl Study {
         }
         let file: StudyFile = map.deserialize().map_err(|(at, message)| {
             let key = at.and_then(|a| key_on_line(text, a.line));
-            fail(vec![Problem { at, key, message: plain_serde(&message) }])
+            let word = at.and_then(|a| word_on_line(text, a.line));
+            let message = explain_untagged(&plain_serde(&message), word.as_deref());
+            fail(vec![Problem { at, key, message }])
         })?;
         let study = expand::expand(path, text, file, &mut report);
         match study {
@@ -150,6 +152,59 @@ fn key_on_line(text: &str, line: usize) -> Option<String> {
     (!key.is_empty() && !key.starts_with('[')).then(|| key.to_string())
 }
 
+/// The quoted word written after the `=` on line `line` (1-based) of `text`, if any.
+fn word_on_line(text: &str, line: usize) -> Option<String> {
+    let (_, value) = text.lines().nth(line.checked_sub(1)?)?.split_once('=')?;
+    let value = value.trim();
+    let word = value.strip_prefix('"')?.split('"').next()?;
+    Some(word.to_string())
+}
+
+/// serde's "data did not match any variant of untagged enum X" for the model's
+/// word-or-value parameters, with the words they take (and the nearest to `word`): the
+/// contact law, a span's damping rule, a random spectrum's name.
+pub(crate) fn explain_untagged(message: &str, word: Option<&str>) -> String {
+    use crate::model::{layout::DampingRule, random_track::NamedSpectrum, settings::ContactModel};
+    let Some(name) = message.strip_prefix("data did not match any variant of untagged enum ") else {
+        return message.to_string();
+    };
+    let probe = |v: serde_json::Value| -> Option<String> {
+        let error = match name.trim() {
+            "Contact" => serde_json::from_value::<ContactModel>(v).err(),
+            "DampingRatio" => serde_json::from_value::<DampingRule>(v).err(),
+            "Spectrum" => serde_json::from_value::<NamedSpectrum>(v).err(),
+            _ => None,
+        }?;
+        let text = error.to_string();
+        Some(text.split_once("expected ").map_or(text.clone(), |(_, names)| names.to_string()))
+    };
+    let Some(names) = probe(serde_json::Value::String(word.unwrap_or("").to_string())) else {
+        return message.to_string();
+    };
+    let other = match name.trim() {
+        "Contact" => ", or a table `{ model = \"hertz\", hertz_constant_m_per_n_2_3 = ... }`",
+        "DampingRatio" => ", or a number (a fraction of critical, 0.01 = 1 %)",
+        "Spectrum" => ", or a table `{ table = [[wavenumber_rad_per_m, psd], ...] }`",
+        _ => "",
+    };
+    let all: Vec<String> =
+        names.trim_start_matches("one of ").split(", ").map(|n| n.trim_matches('`').to_string()).collect();
+    // An alias (`fra_class1` beside `fra_class_1`) is not listed.
+    let is_alias = |n: &String| {
+        let (head, digit) = n.split_at(n.len().saturating_sub(1));
+        digit.chars().all(|c| c.is_ascii_digit()) && all.contains(&format!("{head}_{digit}"))
+    };
+    let words: Vec<&String> = all.iter().filter(|n| !is_alias(n)).collect();
+    let listed = words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", ");
+    match word {
+        Some(w) => {
+            let hint = source::did_you_mean(w, words.iter().map(|s| s.as_str()));
+            format!("unknown word `{w}`{hint} (it takes {listed}{other})")
+        }
+        None => format!("it takes {listed}{other}"),
+    }
+}
+
 /// serde's "invalid type: string \"3.5\", expected f64" as "expects a number, got the
 /// text \"3.5\"".
 fn plain_serde(message: &str) -> String {
@@ -162,8 +217,18 @@ fn plain_serde(message: &str) -> String {
         "a string" => "a word (in quotes)",
         other => other,
     };
-    let got =
-        got.strip_prefix("string ").map_or(got.to_string(), |t| format!("the text {t} (numbers go without quotes)"));
+    let want = match want {
+        "a sequence" => {
+            "a list (each `case`, `axis` and `bound` is a section of its own: [[case]], [[axis]], [[bound]])"
+        }
+        other => other,
+    };
+    let number = want.starts_with("a number") || want.starts_with("a whole number");
+    let got = match got.strip_prefix("string ") {
+        Some(t) if number => format!("the text {t} (numbers go without quotes)"),
+        Some(t) => format!("the text {t}"),
+        None => got.to_string(),
+    };
     format!("expects {want}, got {got}")
 }
 

@@ -375,7 +375,13 @@ pub fn apply(base: &Case, assignments: &[(Param, AxisValue)]) -> Result<Case, Ap
     // A word the model does not know (`train.hslm = "A11"`) is refused here, by the
     // words the case sets.
     let mut case: Case = serde_json::from_value(tree).map_err(|e| ApplyError {
-        message: e.to_string(),
+        message: super::explain_untagged(
+            &e.to_string(),
+            assignments.iter().find_map(|(p, v)| match v {
+                AxisValue::Text(t) if p.is_path() => Some(t.as_str()),
+                _ => None,
+            }),
+        ),
         keys: assignments
             .iter()
             .filter(|(p, v)| p.is_path() && matches!(v, AxisValue::Text(_)))

@@ -141,7 +141,7 @@ pub(super) fn axis_values(axis: &AxisDef, n0_hz: Option<f64>) -> Result<Vec<Axis
             }
             let n = ((r.stop - r.start) / r.step + 1e-9).floor();
             if n >= MAX_CASES as f64 {
-                return Err(format!("range gives {n} values, more than the {MAX_CASES} allowed"));
+                return Err(format!("range gives {} values, more than the {MAX_CASES} allowed", n + 1.0));
             }
             // By index, never by accumulation, rounded to the decimals the file wrote, so
             // 0.1 + 6 x 0.1 is 0.7 and not 0.7000000000000001.
