@@ -44,6 +44,9 @@ pub(super) fn culprit_key(
     file: &StudyFile,
 ) -> Option<String> {
     let in_base = |p: &&ParamPath| locate_parameter(map, &p.dotted(), file).is_some();
+    if let Some(key) = parameters.iter().find_map(|p| in_random_table(p, assignments, file)) {
+        return Some(key);
+    }
     if let Some(key) = parameters.iter().find_map(|p| set_by(p, assignments)) {
         return Some(key);
     }
@@ -69,6 +72,26 @@ pub(super) fn culprit_key(
     }
 }
 
+/// The key of the study's `[random]` table that gives the random profile's parameter at
+/// `path` (`irregularities.random.wavelength_m` -> `random.wavelength_m`), unless an axis
+/// or a case entry sets that path itself: the `irregularity` that makes a case random is
+/// not the place to edit.
+fn in_random_table(path: &ParamPath, assignments: &[Assignment], file: &StudyFile) -> Option<String> {
+    let random = file.random.as_ref()?;
+    let dotted = path.dotted();
+    let field = dotted.strip_prefix("irregularities.random.")?.split('.').next()?;
+    if assignments.iter().any(|a| a.key.starts_with("irregularities.random")) {
+        return None;
+    }
+    let given = match field {
+        "wavelength_m" => random.wavelength_m.is_some(),
+        "ramp_m" => random.ramp_m.is_some(),
+        "spectrum" | "seed" => true,
+        _ => false,
+    };
+    given.then(|| format!("random.{field}"))
+}
+
 /// The axis or case entry among `assignments` that sets the model parameter at `path`:
 /// the most specific one (a model path itself before a named parameter that sets a whole
 /// part, such as `irregularity`), the last of equals.
@@ -84,6 +107,9 @@ fn set_by(path: &ParamPath, assignments: &[Assignment]) -> Option<String> {
 /// Where `key` is set in the file: an axis or case entry of that name, or its path in
 /// `[base]`; `None` when it keeps the preset's value.
 pub(super) fn locate_parameter(map: &SourceMap, key: &str, file: &StudyFile) -> Option<Position> {
+    if let Some(field) = key.strip_prefix("random.") {
+        return map.value_position(&[Step::Key("random"), Step::Key(field)]);
+    }
     if let Some(i) = file.axes.iter().position(|a| a.name == key) {
         return map.value_position(&[Step::Key("axis"), Step::Index(i), Step::Key("name")]);
     }
