@@ -12,6 +12,7 @@ pub mod layout;
 pub mod observation;
 pub mod preset;
 pub mod random_track;
+pub mod ranges;
 pub mod section;
 pub mod settings;
 pub mod track;

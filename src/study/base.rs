@@ -94,6 +94,38 @@ pub(super) fn unused_overrides(base: &toml::Table, case: &Case, keys: &[&str], r
     }
 }
 
+/// Reports each number of the `[base]` overrides (`table`, at `path`) outside its
+/// plausible range ([`crate::model::ranges`]), lists of tables and of numbers included.
+pub(super) fn implausible_overrides(table: &toml::Table, path: &mut Vec<Seg>, report: &mut Report) {
+    fn walk(v: &toml::Value, name: &str, path: &mut Vec<Seg>, report: &mut Report) {
+        match v {
+            toml::Value::Table(t) => implausible_overrides(t, path, report),
+            toml::Value::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    path.push(Seg::Index(i));
+                    walk(item, name, path, report);
+                    path.pop();
+                }
+            }
+            toml::Value::Integer(_) | toml::Value::Float(_) => {
+                let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).unwrap_or(f64::NAN);
+                if let Some(why) = crate::model::ranges::implausible(name, x) {
+                    report.value(&steps(path), &dotted(path), format!("{} = {why}", dotted(path)));
+                }
+            }
+            _ => {}
+        }
+    }
+    for (k, v) in table {
+        if path.is_empty() && k == "preset" {
+            continue;
+        }
+        path.push(Seg::Key(k.clone()));
+        walk(v, k, path, report);
+        path.pop();
+    }
+}
+
 /// Lists the model leaves empty on purpose (`train.axles = []`), which would run the
 /// preset's vehicle as if they were not given.
 const NOT_EMPTY: [&str; 2] = ["train.axles", "train.vehicles"];

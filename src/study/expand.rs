@@ -49,6 +49,9 @@ pub(super) fn expand(path: &Path, text: &str, file: StudyFile, report: &mut Repo
             );
         }
     }
+    if !file.allow_unphysical {
+        super::base::implausible_overrides(&file.base, &mut vec![], report);
+    }
     if let Some(b) = &base {
         let mut keys: Vec<&str> = file.axes.iter().map(|a| a.name.as_str()).collect();
         keys.extend(file.cases.iter().flat_map(|c| c.keys().map(String::as_str)));
@@ -124,7 +127,9 @@ fn explicit_cases(
                 }
                 continue;
             }
-            match axis_value(v).and_then(|value| check_param(k, &value, scratch.as_mut()).map(|_| value)) {
+            match axis_value(v)
+                .and_then(|value| check_param(k, &value, scratch.as_mut(), file.allow_unphysical).map(|_| value))
+            {
                 Ok(value) => sets.push(Assignment { key: k.clone(), param: Param::parse(k), value }),
                 Err(m) => report.value(&at, k, m),
             }
@@ -206,7 +211,7 @@ fn axes(
         let mut ok = true;
         let mut scratch = base_tree.cloned();
         for (j, v) in values.iter().enumerate() {
-            if let Err(m) = check_param(k, v, scratch.as_mut()) {
+            if let Err(m) = check_param(k, v, scratch.as_mut(), file.allow_unphysical) {
                 let at = match axis.values {
                     Some(_) => vec![Step::Key("axis"), Step::Index(i), Step::Key("values"), Step::Index(j)],
                     None => vec![Step::Key("axis"), Step::Index(i), Step::Key(field)],

@@ -3,6 +3,7 @@
 //! ```toml
 //! name = "speed-sweep"                 # optional, default: the file name
 //! description = "..."
+//! allow_unphysical = false             # true lifts the plausible ranges of the inputs
 //!
 //! [base]                               # the built-in preset, with overrides
 //! preset = "paper"
@@ -35,6 +36,10 @@ use serde::{Deserialize, Serialize};
 pub struct StudyFile {
     pub name: Option<String>,
     pub description: Option<String>,
+    /// Lift the plausible ranges of the physical inputs ([`crate::model::ranges`]), for
+    /// research use.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub allow_unphysical: bool,
     /// `preset = "..."` plus overrides of any model parameter.
     #[serde(default)]
     pub base: toml::Table,

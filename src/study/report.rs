@@ -31,7 +31,7 @@ impl Report<'_, '_> {
     }
 }
 
-const TOP_KEYS: [&str; 7] = ["name", "description", "base", "case", "axis", "bound", "random"];
+const TOP_KEYS: [&str; 8] = ["name", "description", "allow_unphysical", "base", "case", "axis", "bound", "random"];
 
 const AXIS_KEYS: [&str; 4] = ["name", "values", "range", "en1991"];
 

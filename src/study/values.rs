@@ -6,12 +6,24 @@ use super::params::{self, AxisValue, Param};
 use super::source::did_you_mean;
 use serde_json::Value;
 
-/// Checks a value for a study key: its type and, for a model path, that the path exists
-/// in the base case and takes this value. `scratch` is a copy of the base case's tree
+/// Checks a value for a study key: its type, its plausible range
+/// ([`crate::model::ranges`], unless `allow_unphysical`) and, for a model path, that the
+/// path exists in the base case and takes this value. `scratch` is a copy of the base case's tree
 /// that the check writes the value into; one copy serves every value of an axis.
-pub(super) fn check_param(key: &str, value: &AxisValue, scratch: Option<&mut Value>) -> Result<(), String> {
+pub(super) fn check_param(
+    key: &str,
+    value: &AxisValue,
+    scratch: Option<&mut Value>,
+    allow_unphysical: bool,
+) -> Result<(), String> {
     let param = Param::parse(key);
     params::check_value(&param, value)?;
+    if let AxisValue::Number(x) = value
+        && !allow_unphysical
+        && let Some(why) = crate::model::ranges::implausible(key.rsplit('.').next().unwrap_or(key), *x)
+    {
+        return Err(format!("{key} = {why}"));
+    }
     let (Param::Path(p), Some(tree)) = (&param, scratch) else { return Ok(()) };
     let set = params::set_path(tree, p, value);
     set.map_err(|m| {
