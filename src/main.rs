@@ -1,7 +1,27 @@
 use clap::Parser;
 use std::io::Write;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 use vtb::app::EXIT_USAGE;
+
+/// Whether the process started with its stdout closed (`vtb run ... --json >&-`). Rust's
+/// runtime gives a closed standard descriptor `/dev/null` before `main` runs, after which
+/// a closed stdout cannot be told from `> /dev/null`; a constructor sees it first.
+static STDOUT_WAS_CLOSED: AtomicBool = AtomicBool::new(false);
+
+#[cfg(target_os = "linux")]
+#[used]
+// SAFETY: a constructor in `.init_array` runs once, before `main` and before any thread;
+// it only asks the kernel about a descriptor and stores a flag.
+#[unsafe(link_section = ".init_array")]
+static NOTE_CLOSED_STDOUT: extern "C" fn() = note_closed_stdout;
+
+#[cfg(target_os = "linux")]
+extern "C" fn note_closed_stdout() {
+    // SAFETY: `fcntl(F_GETFD)` on a descriptor number reads its flags, or fails with EBADF.
+    let closed = unsafe { libc::fcntl(libc::STDOUT_FILENO, libc::F_GETFD) } == -1;
+    STDOUT_WAS_CLOSED.store(closed, Ordering::Relaxed);
+}
 
 fn main() -> ExitCode {
     // Rust ignores SIGPIPE, so printing into a pipe whose reader has gone (`vtb run
@@ -26,6 +46,10 @@ fn main() -> ExitCode {
         }
     };
     let json = cli.command.wants_json();
+    if json && STDOUT_WAS_CLOSED.load(Ordering::Relaxed) {
+        eprintln!("error: stdout is closed, so the --json verdict would be lost: give it a file or a pipe");
+        return ExitCode::from(EXIT_USAGE);
+    }
     match vtb::app::execute(cli.command) {
         Ok(code) => code,
         Err(e) => {

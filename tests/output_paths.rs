@@ -216,3 +216,28 @@ fn nothing_is_written_outside_the_named_folders_and_files() {
     assert!(files.iter().any(|f| f == "out/peaks.parquet") && files.iter().any(|f| f == "profile.csv"), "{files:?}");
     assert!(!files.iter().any(|f| f.contains(".tmp") || f.contains("progress/")), "leftovers: {files:?}");
 }
+
+/// TEST GOAL: `--json` with stdout closed (`>&-`) is an error on stderr and exit 2 before
+/// any case runs, not a verdict lost with exit 0; `> /dev/null` is the user's choice and
+/// runs.
+#[test]
+fn json_on_a_closed_stdout_is_an_error() {
+    let dir = scratch("closed-stdout");
+    let study = dir.join("s.toml");
+    std::fs::write(&study, common::small_study("s", "")).unwrap();
+    let run = |redirect: &str| {
+        let line = format!(
+            "'{}' run '{}' --out '{}' --json {redirect}",
+            common::bin::VTB,
+            study.display(),
+            dir.join("out").display()
+        );
+        std::process::Command::new("sh").args(["-c", &line]).output().unwrap()
+    };
+    let closed = run(">&-");
+    assert_eq!(code(&closed), 2, "{}", stderr(&closed));
+    assert!(stderr(&closed).contains("stdout is closed"), "{}", stderr(&closed));
+    assert!(!dir.join("out").exists(), "nothing ran");
+    let null = run("> /dev/null");
+    assert_eq!(code(&null), 0, "{}", stderr(&null));
+}
