@@ -49,9 +49,9 @@ enum Cell {
 #[derive(Debug, Clone, PartialEq)]
 struct RowNumbers {
     /// Each peak column's value, then each one's time (s, rounded to the case's time
-    /// step), the fixed columns the case fills ([`N_CASE_FIXED`]), each peak column's
-    /// change in the finer solution (NaN for a case solved once), [`PER_POINT`] numbers
-    /// per extra bridge point, [`PER_VEHICLE`] per vehicle.
+    /// step), the fixed columns the case fills ([`N_CASE_FIXED`]), [`PER_POINT`] numbers
+    /// per extra bridge point, [`PER_VEHICLE`] per vehicle, and for a verified case each
+    /// peak column's change in the finer solution.
     numbers: Box<[f64]>,
     /// Bridge points observed (the first is the main one).
     n_points: usize,
@@ -59,10 +59,8 @@ struct RowNumbers {
     n_vehicles: usize,
 }
 
-/// Where the changes in the finer solution start.
-const CHANGES_AT: usize = 2 * PEAK_COLUMNS.len() + N_CASE_FIXED;
 /// Where the extra bridge points' numbers start.
-const POINTS_AT: usize = CHANGES_AT + PEAK_COLUMNS.len();
+const POINTS_AT: usize = 2 * PEAK_COLUMNS.len() + N_CASE_FIXED;
 
 impl RowNumbers {
     /// The numbers of a case's peaks, with its time step `dt` (s) to round the times to.
@@ -77,17 +75,24 @@ impl RowNumbers {
         numbers.extend(case_fixed_columns().map(|(_, value)| match value {
             CaseValue::Time(t) => time(t(p)),
         }));
-        numbers.extend(PEAK_COLUMNS.iter().enumerate().map(|(k, c)| match &p.verification {
-            Some(v) => relative_change((c.value)(p), v.refined_value(k)),
-            None => f64::NAN,
-        }));
         for k in 1..p.bridge_disp.len() {
             numbers.extend(POINT_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
         }
         for k in 0..p.front_wheels.len() {
             numbers.extend(VEHICLE_SIGNALS.iter().map(|s| or_nan((s.value)(p, k))));
         }
+        if let Some(v) = &p.verification {
+            numbers.extend(
+                PEAK_COLUMNS.iter().enumerate().map(|(k, c)| relative_change((c.value)(p), v.refined_value(k))),
+            );
+        }
         Self { numbers: numbers.into_boxed_slice(), n_points: p.bridge_disp.len(), n_vehicles: p.front_wheels.len() }
+    }
+
+    /// Where the changes in the finer solution start: after the vehicles' numbers, present
+    /// only in a verified case's row (so a study solved once spills no more than before).
+    fn changes_at(&self) -> usize {
+        POINTS_AT + self.n_points.saturating_sub(1) * PER_POINT + self.n_vehicles * PER_VEHICLE
     }
 
     /// No numbers: the row of a case that failed.
@@ -99,7 +104,7 @@ impl RowNumbers {
     fn get(&self, cell: Cell) -> Option<f64> {
         let at = match cell {
             Cell::Change(k) => {
-                return self.numbers.get(CHANGES_AT + k).copied().filter(|v| !v.is_nan());
+                return self.numbers.get(self.changes_at() + k).copied().filter(|v| !v.is_nan());
             }
             Cell::Peak(k) => k,
             Cell::PeakTime(k) => PEAK_COLUMNS.len() + k,
